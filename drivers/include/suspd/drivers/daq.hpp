@@ -1,0 +1,81 @@
+// The DAQ interface every backend (comedi, sim, replay) implements.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "suspd/drivers/channel_map.hpp"
+
+namespace suspd::drivers {
+
+// Raw data of one tick, exactly as the card hands it over.
+struct RawInputs {
+    static constexpr int kMaxAi = 4;  // road, accel, and up to two analog positions
+    std::array<std::uint32_t, 2> counter{};  // 32-bit counter registers (cast to int32 = signed count)
+    std::array<std::uint32_t, kMaxAi> ai{};  // ADC codes, in the order of Daq::ai_slots()
+    std::int64_t t_ns = 0;                   // backend's timestamp of the read (ns)
+};
+
+enum class Status : std::uint8_t {
+    Ok = 0,
+    ReadError,   // the read ioctl failed (errno kept by the backend)
+    ShortRead,   // fewer instructions completed than queued
+    WriteError,
+    NotOpen,
+};
+const char* to_string(Status s) noexcept;
+
+// Raised by the non-real-time side only; the message says what to do.
+class DaqError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Raw code -> volts of one AI channel, or volts -> raw code of the valve: a polynomial
+// in (raw - origin) of degree <= 3, as comedilib's soft calibration gives it.
+struct Poly {
+    std::array<double, 4> c{0.0, 1.0, 0.0, 0.0};
+    double origin = 0.0;
+    int order = 1;
+    double eval(double x) const noexcept {
+        const double d = x - origin;
+        double y = 0.0;
+        for (int i = order; i >= 0; --i) y = y * d + c[i];
+        return y;
+    }
+};
+
+// Which physical signal each AI slot of RawInputs::ai holds, and its raw->volts polynomial.
+struct AiSlots {
+    enum class Signal : std::uint8_t { Chassis, Wheel, Road, Accel };
+    int count = 0;
+    std::array<Signal, RawInputs::kMaxAi> signal{};
+    std::array<Poly, RawInputs::kMaxAi> to_volts{};
+    std::uint32_t maxdata = 65535;
+};
+
+class Daq {
+public:
+    virtual ~Daq() = default;
+    virtual const char* backend() const noexcept = 0;  // "comedi", "sim", "replay"
+
+    // --- non-real-time side ---
+    // Opens and configures the device for the map; throws DaqError naming the cause.
+    virtual void open(const ChannelMap& map) = 0;
+    virtual void close() noexcept = 0;
+    // The AI slot layout and calibration in force after open().
+    virtual const AiSlots& ai_slots() const noexcept = 0;
+
+    // --- real-time side: never throws, never allocates ---
+    // \note Real-time: reads every input of one tick (one ioctl on the card).
+    virtual Status read(RawInputs& out) noexcept = 0;
+    // \note Real-time: writes the valve voltage (clamped to the valve's range).
+    virtual Status write(double valve_volts) noexcept = 0;
+    // \note Real-time and async-exit safe: writes the configured safe voltage.
+    virtual Status safe() noexcept = 0;
+    // The voltage last written (what the valve is being driven with).
+    virtual double last_written() const noexcept = 0;
+};
+
+}  // namespace suspd::drivers

@@ -1,0 +1,80 @@
+// Sensor models of the simulated bench (MODEL.md §5): what the card would see.
+// \note Every per-sample method is real-time safe and deterministic for a seed.
+#pragma once
+#include <cstdint>
+
+namespace suspd::sim {
+
+enum class SensorLevel { Ideal, Bench, Stress };
+
+struct SensorParams {
+    double encoder_m_per_count = 1.0e-5;  // m/count (bench: 0.01 mm)
+    double accel_noise_rms = 0.01;        // m/s^2, white, per sample
+    double accel_bias = 0.0;              // m/s^2, before the AC coupling (so it decays)
+    double accel_range = 49.05;           // m/s^2, the sensor/conditioner clips beyond (5 g)
+    double ac_corner_hz = 0.5;            // Hz, first-order high-pass (0: DC-coupled)
+    double accel_v_per_mps2 = 1.0 / 9.81; // V/(m/s^2): 352C03 x conditioner gain, 1 V/g
+    double road_m_per_volt = 0.01;        // m/V of the road position signal
+    std::uint64_t seed = 1;
+};
+
+// Named realism levels: ideal (paper), bench, stress.
+SensorParams sensor_level(SensorLevel level) noexcept;
+bool parse_sensor_level(const char* s, SensorLevel& out) noexcept;  // "ideal" | "bench" | "stress"
+
+// Small, fast, seedable generator (xoshiro256**) with a Gaussian (Box-Muller):
+// bit-identical across compilers and standard libraries.
+class Rng {
+public:
+    explicit Rng(std::uint64_t seed) noexcept;
+    std::uint64_t next() noexcept;
+    double uniform() noexcept;   // [0, 1)
+    double gaussian() noexcept;  // N(0, 1)
+
+private:
+    std::uint64_t s_[4];
+    double spare_ = 0.0;
+    bool has_spare_ = false;
+};
+
+// Quadrature encoder on a 32-bit counter: counts = direction * floor(x / res) + initial,
+// wrapping modulo 2^32 as the NI counter register does.
+class Encoder {
+public:
+    Encoder(double m_per_count, int direction, std::uint32_t initial_count) noexcept;
+    std::uint32_t counts(double x) const noexcept;
+
+private:
+    double res_;
+    int dir_;
+    std::uint32_t initial_;
+};
+
+// PCB 352C03 through its conditioner: high-pass (AC coupling), noise, bias, clipping; volts out.
+class Accelerometer {
+public:
+    Accelerometer(const SensorParams& p, double fs) noexcept;
+    void reset() noexcept;
+    double volts(double true_acc) noexcept;  // call once per sample at fs
+
+private:
+    SensorParams p_;
+    double a_hp_ = 0.0;   // high-pass coefficient
+    double x_prev_ = 0.0, y_prev_ = 0.0;
+    Rng rng_;
+};
+
+// An n-bit converter over [vmin, vmax] (the NI 6229: 16 bits, +-10 V). Codes saturate.
+class Converter {
+public:
+    Converter(int bits, double vmin, double vmax) noexcept;
+    std::uint32_t code(double volts) const noexcept;   // nearest code, clamped
+    double volts(std::uint32_t code) const noexcept;   // nominal (uncalibrated) value
+    std::uint32_t maxdata() const noexcept { return maxdata_; }
+
+private:
+    std::uint32_t maxdata_;
+    double vmin_, vmax_;
+};
+
+}  // namespace suspd::sim
