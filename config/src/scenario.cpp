@@ -1,0 +1,117 @@
+#include "suspd/config/scenario.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "schema.hpp"
+
+namespace suspd::config {
+
+namespace fs = std::filesystem;
+using detail::Range;
+using detail::Reader;
+
+namespace {
+fs::path scenario_dir() { return fs::path(SUSPD_CONFIG_DIR) / "scenarios"; }
+}  // namespace
+
+std::vector<std::string> scenario_names() {
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(scenario_dir(), ec))
+        if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+std::string resolve_scenario(const std::string& name_or_file) {
+    if (name_or_file.find('/') != std::string::npos || fs::path(name_or_file).extension() == ".yaml") {
+        if (!fs::exists(name_or_file)) throw ConfigError(name_or_file + ": no such scenario file");
+        return name_or_file;
+    }
+    const fs::path p = scenario_dir() / (name_or_file + ".yaml");
+    if (fs::exists(p)) return p.string();
+    std::string known;
+    for (const auto& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError("unknown scenario '" + name_or_file + "'; known: " + known +
+                      " (or give a path to a .yaml file)");
+}
+
+control::DesignModel design_model(const sim::PlantParams& p) {
+    // Eqs. (16)-(18) use the nominal mass and Table 1's Aas; kin as the plant has it.
+    control::DesignModel m;
+    m.ms0 = p.ms0;
+    m.ks = p.ks;
+    m.Aas = p.Aas;
+    m.kin = p.kin;
+    return m;
+}
+
+control::Gains load_gains_file(const std::string& path, const std::vector<Override>& sets) {
+    YAML::Node root = detail::load_file(path);
+    if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    detail::apply_overrides(root, sets);
+    Reader r(root, path, "");
+    control::Gains g;
+    detail::read_gains(r, g);
+    r.finish();
+    return g;
+}
+
+Scenario load_scenario(const std::string& name_or_file, const ScenarioOptions& opt) {
+    Scenario sc;
+    sc.file = resolve_scenario(name_or_file);
+    YAML::Node root = detail::load_file(sc.file);
+    if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    std::string gains_src = sc.file;
+    if (!opt.gains_file.empty()) {
+        // The gains file replaces the scenario's gains section; errors name the gains file.
+        root["gains"] = detail::load_file(opt.gains_file);
+        gains_src = opt.gains_file;
+    }
+    detail::apply_overrides(root, opt.sets);
+
+    Reader top(root, sc.file, "");
+    sc.name = top.string("name", fs::path(sc.file).stem().string());
+    sc.duration = top.number("duration", sc.duration, Range::above(0), "s");
+    Reader road = top.section("road");
+    detail::read_road(road, sc.road, fs::path(sc.file).parent_path().string());
+    Reader plant = top.section("plant");
+    detail::read_plant(plant, sc.plant);
+    plant.finish();
+    Reader sensors = top.section("sensors");
+    detail::read_sensors(sensors, sc.sensor_level, sc.sensors);
+    sensors.finish();
+
+    Reader simr = top.section("sim");
+    sc.plant_rate_hz = simr.number("plant_rate", sc.plant_rate_hz, Range::closed(100, 1e6), "Hz");
+    simr.finish();
+
+    Reader ctl = top.section("control");
+    sc.control_rate_hz = ctl.number("rate", sc.control_rate_hz, Range::closed(10, 1e5), "Hz");
+    if (sc.plant_rate_hz < sc.control_rate_hz)
+        ctl.fail("rate", "must not exceed sim.plant_rate (" + std::to_string(sc.plant_rate_hz) + " Hz)");
+    std::vector<std::string> names;
+    for (auto k : sc.controllers) names.emplace_back(control::to_string(k));
+    sc.controllers.clear();
+    for (const auto& n : ctl.words("controllers", names)) {
+        control::ControllerKind k{};
+        if (!control::parse_controller_kind(n.c_str(), k))
+            ctl.fail("controllers", "'" + n + "' is not a controller; allowed: passive, smc, smc-ndob");
+        sc.controllers.push_back(k);
+    }
+    sc.feedback = ctl.choice("feedback", sc.feedback, {"estimate", "truth"});
+    ctl.finish();
+
+    Reader gains = top.section("gains", gains_src);
+    detail::read_gains(gains, sc.gains);
+    gains.finish();
+    Reader est = top.section("estimator");
+    detail::read_estimator(est, sc.estimator);
+    est.finish();
+    detail::read_faults(top, "faults", sc.faults);
+    top.finish();
+    return sc;
+}
+
+}  // namespace suspd::config

@@ -1,0 +1,103 @@
+#!/bin/sh
+# fetch_kernel.sh CACHE_DIR
+#
+# Downloads Debian's PREEMPT_RT kernel once and extracts what the VM tests need (the vmlinuz
+# and drivers/comedi/*.ko) under CACHE_DIR. Prints, on stdout, shell-style lines:
+#   VMLINUZ=/abs/path/boot/vmlinuz-VER
+#   MODULES=/abs/path/lib/modules/VER
+#   KVER=VER
+# A second run with the same package resolved reuses the cache and downloads nothing.
+# The versioned package is resolved through the metapackage, because security updates rename it.
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib.sh"
+
+[ $# -eq 1 ] || { echo "usage: $0 CACHE_DIR" >&2; exit 2; }
+mkdir -p "$1"
+cache=$(cd "$1" && pwd)
+meta=linux-image-rt-amd64
+
+# apt (apt-cache, apt-get download) and dpkg-deb are part of every Debian base system.
+command -v apt-cache >/dev/null || vm_die "apt-cache not found: this script needs Debian"
+
+# Two test runs may share the cache: one extracts, the other waits.
+exec 9>"$cache/.lock"
+flock 9
+
+resolve() {
+    apt-cache depends "$meta" 2>/dev/null \
+        | awk '/Depends: linux-image-[0-9]/ { print $2; exit }'
+}
+
+# Prints the result lines for an extracted tree and exits.
+report() {
+    tree=$1
+    vmlinuz=$(ls "$tree"/boot/vmlinuz-* 2>/dev/null | head -n 1)
+    [ -n "$vmlinuz" ] || vm_die "no vmlinuz in $tree"
+    kver=${vmlinuz##*/vmlinuz-}
+    moddir=""
+    for d in "$tree/lib/modules/$kver" "$tree/usr/lib/modules/$kver"; do
+        [ -d "$d" ] && moddir=$d && break
+    done
+    [ -n "$moddir" ] || vm_die "no module directory for $kver in $tree"
+    echo "VMLINUZ=$vmlinuz"
+    echo "MODULES=$moddir"
+    echo "KVER=$kver"
+    exit 0
+}
+
+kpkg=$(resolve || true)
+if [ -z "$kpkg" ]; then
+    # No package lists (a fresh machine): update them, unless a cached tree already serves.
+    if [ -f "$cache/current" ] && [ -f "$cache/$(cat "$cache/current")/.complete" ]; then
+        vm_log "cannot resolve $meta; using the cached $(cat "$cache/current")"
+        report "$cache/$(cat "$cache/current")"
+    fi
+    vm_log "resolving $meta: updating the package lists"
+    vm_as_root env DEBIAN_FRONTEND=noninteractive apt-get update -qq || vm_die "apt-get update failed"
+    kpkg=$(resolve || true)
+    [ -n "$kpkg" ] || vm_die "cannot resolve $meta to a versioned kernel package"
+fi
+
+tree="$cache/$kpkg"
+if [ -f "$tree/.complete" ]; then
+    echo "$kpkg" >"$cache/current"
+    report "$tree"
+fi
+
+# Download the .deb once (apt-get download checks it against the archive's hashes).
+mkdir -p "$cache/deb"
+deb=$(ls "$cache/deb/${kpkg}_"*.deb 2>/dev/null | head -n 1 || true)
+if [ -n "$deb" ] && ! dpkg-deb --info "$deb" >/dev/null 2>&1; then
+    vm_log "discarding the damaged $deb"
+    rm -f "$deb"
+    deb=""
+fi
+if [ -z "$deb" ]; then
+    vm_log "downloading $kpkg"
+    # As root, apt would drop to the _apt user, who may not be able to write here.
+    if ! (cd "$cache/deb" && apt-get download -q -o APT::Sandbox::User="$(id -un)" "$kpkg" >&2); then
+        # Stale lists name a version the archive no longer holds: refresh them once.
+        vm_as_root env DEBIAN_FRONTEND=noninteractive apt-get update -qq || vm_die "apt-get update failed"
+        kpkg=$(resolve || true)
+        [ -n "$kpkg" ] || vm_die "cannot resolve $meta"
+        tree="$cache/$kpkg"
+        (cd "$cache/deb" && apt-get download -q -o APT::Sandbox::User="$(id -un)" "$kpkg" >&2) \
+            || vm_die "apt-get download $kpkg failed"
+    fi
+    deb=$(ls "$cache/deb/${kpkg}_"*.deb | head -n 1)
+fi
+
+# Extract only the kernel image and the comedi drivers: the whole package is ~400 MB unpacked.
+vm_log "extracting $(basename "$deb")"
+tmp="$tree.tmp"
+rm -rf "$tmp"
+mkdir -p "$tmp"
+dpkg-deb --fsys-tarfile "$deb" \
+    | tar -x -C "$tmp" --wildcards './boot/vmlinuz-*' '*/kernel/drivers/comedi/*' \
+    || vm_die "extracting $deb failed"
+touch "$tmp/.complete"
+rm -rf "$tree"
+mv "$tmp" "$tree"
+echo "$kpkg" >"$cache/current"
+report "$tree"

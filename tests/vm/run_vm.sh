@@ -1,0 +1,65 @@
+#!/bin/sh
+# run_vm.sh -k VMLINUZ -i INITRD -l LOG [-t TIMEOUT_S] [-a EXTRA_KERNEL_ARGS] [-m MEM_MB] [-s CPUS]
+#
+# Boots the kernel with the initramfs under qemu, with the serial console on stdout and in LOG,
+# and exits with the guest test's status, read from the "SUSPD-VM-RESULT rc=N" line /init prints.
+# No such line (the guest hung, crashed or timed out) gives a non-zero status:
+#   124 qemu was stopped by the timeout, 126 qemu failed to start or the marker is missing.
+# KVM is used when /dev/kvm is usable, TCG otherwise (SUSPD_VM_ACCEL=tcg|kvm overrides).
+# Timing inside the guest is emulated: use the VM for correctness, never for latency.
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib.sh"
+
+usage() {
+    echo "usage: $0 -k VMLINUZ -i INITRD -l LOG [-t TIMEOUT_S] [-a EXTRA_KERNEL_ARGS] [-m MEM_MB] [-s CPUS]" >&2
+    exit 2
+}
+kernel="" initrd="" log="" timeout_s=240 extra="" mem=512 cpus=2
+while getopts k:i:l:t:a:m:s:h opt; do
+    case $opt in
+        k) kernel=$OPTARG ;;
+        i) initrd=$OPTARG ;;
+        l) log=$OPTARG ;;
+        t) timeout_s=$OPTARG ;;
+        a) extra=$OPTARG ;;
+        m) mem=$OPTARG ;;
+        s) cpus=$OPTARG ;;
+        *) usage ;;
+    esac
+done
+[ -f "$kernel" ] && [ -f "$initrd" ] && [ -n "$log" ] || usage
+
+vm_need_pkgs qemu-system-x86
+
+accel=${SUSPD_VM_ACCEL:-}
+if [ -z "$accel" ]; then
+    if [ -c /dev/kvm ] && [ -r /dev/kvm ] && [ -w /dev/kvm ]; then accel=kvm; else accel=tcg; fi
+fi
+
+mkdir -p "$(dirname "$log")"
+vm_log "booting $(basename "$kernel") with $(basename "$initrd") ($accel, $cpus CPUs, ${mem} MiB, timeout ${timeout_s} s)"
+# The serial console goes to stdout (seen under `ctest -V`) and to LOG; qemu's own status to LOG.qemu-rc.
+{
+    set +e
+    timeout --kill-after=10 "$timeout_s" \
+        qemu-system-x86_64 -accel "$accel" -cpu max -smp "$cpus" -m "$mem" \
+        -kernel "$kernel" -initrd "$initrd" \
+        -append "console=ttyS0 rdinit=/init panic=-1 quiet $extra" \
+        -nographic -no-reboot -nic none </dev/null 2>&1
+    echo $? >"$log.qemu-rc"
+} | tee "$log"
+
+qemu_rc=$(cat "$log.qemu-rc")
+rm -f "$log.qemu-rc"
+rc=$(tr -d '\r' <"$log" | sed -n 's/.*SUSPD-VM-RESULT rc=\([0-9][0-9]*\).*/\1/p' | tail -n 1)
+if [ -z "$rc" ]; then
+    if [ "$qemu_rc" -eq 124 ] || [ "$qemu_rc" -eq 137 ]; then
+        vm_log "timed out after ${timeout_s} s without a result line (log: $log)"
+        exit 124
+    fi
+    vm_log "no SUSPD-VM-RESULT line (qemu exited with $qemu_rc; log: $log)"
+    exit 126
+fi
+vm_log "guest test exited with $rc (log: $log)"
+exit "$rc"

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs what suspd needs to build, test and run on Debian (bookworm). Idempotent:
+# apt-get runs only when a package is missing. Uses sudo when not root.
+set -euo pipefail
+
+PKGS=(
+  build-essential cmake pkg-config
+  libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev catch2
+  libcomedi-dev libcomedi0
+  libcli11-dev nlohmann-json3-dev libsystemd-dev
+  python3 python3-numpy python3-matplotlib
+)
+# The VM tests (real Comedi in qemu) and the latency benchmark.
+if [[ "${SUSPD_SETUP_VM:-1}" == "1" ]]; then
+  PKGS+=(qemu-system-x86 busybox-static cpio rt-tests)
+fi
+
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""
+  [[ $(id -u) -eq 0 ]] || SUDO="sudo"
+  echo "setup: installing ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
