@@ -6,3 +6,7 @@ target_link_libraries(suspd_daemon PUBLIC suspd_control suspd_sim suspd_drivers 
   spdlog::spdlog nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads)
 add_executable(suspd main.cpp)
 target_link_libraries(suspd PRIVATE suspd_daemon)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/suspctl.cpp)
+  add_executable(suspctl suspctl.cpp)
+  target_link_libraries(suspctl PRIVATE suspd_daemon)
+endif()

@@ -4,16 +4,23 @@
 #include "suspd/daemon/commands.hpp"
 
 int main(int argc, char** argv) {
+    using namespace suspd::daemon;
     CLI::App app{"suspd: active-suspension controller for the pneumatic quarter-car bench"};
     app.require_subcommand(1);
-    suspd::daemon::SimArgs sim;
-    suspd::daemon::add_sim_command(app, sim);
+    SimArgs sim;
+    RunArgs run;
+    SafeOutputArgs safe;
+    add_sim_command(app, sim);
+    add_run_command(app, run);
+    add_safe_output_command(app, safe);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         const int rc = app.exit(e);
-        return rc == 0 ? 0 : suspd::daemon::kExitBadInput;
+        return rc == 0 ? 0 : kExitBadInput;
     }
-    if (app.got_subcommand("sim")) return suspd::daemon::run_sim_command(sim);
-    return suspd::daemon::kExitBadInput;
+    if (app.got_subcommand("sim")) return run_sim_command(sim);
+    if (app.got_subcommand("run")) return run_run_command(run);
+    if (app.got_subcommand("safe-output")) return run_safe_output_command(safe);
+    return kExitBadInput;
 }

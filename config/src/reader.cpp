@@ -68,7 +68,8 @@ std::string Reader::full(const std::string& key) const {
 
 std::string Reader::location(const YAML::Node& n) const {
     const YAML::Mark m = n.Mark();
-    if (m.is_null() || m.line < 0) return "(--set) ";
+    // Values that came from the command line or a request have no position in any file.
+    if (m.is_null() || m.line < 0) return (!file_.empty() && file_[0] == '(') ? file_ + " " : "(--set) ";
     return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
 }
 

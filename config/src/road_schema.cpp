@@ -55,7 +55,7 @@ void read_faults(Reader& parent, const std::string& key, std::vector<drivers::Fa
 
 namespace suspd::config {
 
-std::shared_ptr<const sim::Road> make_road(const RoadSpec& r) {
+std::unique_ptr<sim::Road> make_road(const RoadSpec& r) {
     if (r.type == "sine") return sim::make_sine_road(r.sine);
     if (r.type == "bump") return sim::make_bump_road(r.bump);
     if (r.type == "iso8608") return sim::make_iso8608_road(r.iso);

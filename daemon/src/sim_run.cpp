@@ -33,7 +33,7 @@ drivers::ChannelMap sim_channel_map(const config::Scenario& sc) {
     m.valve.v_max = sc.plant.u_max;
     m.valve.bias_v = sc.plant.u0;
     m.valve.safe_v = sc.plant.u0;  // the passive state: the spring at its equilibrium pressure
-    m.zero_samples = 0;
+    m.zero_samples = 1;  // unused: offline runs start at rest with known counts (Tick zero=false)
     return m;
 }
 

@@ -46,15 +46,27 @@ report() {
     exit 0
 }
 
+# Without the archive (offline, or lists naming a version it no longer holds), fall back on
+# the kernel extracted last time, if any.
+use_cached_or_die() {
+    if [ -f "$cache/current" ] && [ -f "$cache/$(cat "$cache/current")/.complete" ]; then
+        vm_log "$1; using the cached $(cat "$cache/current")"
+        report "$cache/$(cat "$cache/current")"
+    fi
+    vm_die "$1"
+}
+update_lists() {
+    vm_as_root env DEBIAN_FRONTEND=noninteractive apt-get update -qq || use_cached_or_die "apt-get update failed"
+}
+
 kpkg=$(resolve || true)
 if [ -z "$kpkg" ]; then
     # No package lists (a fresh machine): update them, unless a cached tree already serves.
     if [ -f "$cache/current" ] && [ -f "$cache/$(cat "$cache/current")/.complete" ]; then
-        vm_log "cannot resolve $meta; using the cached $(cat "$cache/current")"
-        report "$cache/$(cat "$cache/current")"
+        use_cached_or_die "cannot resolve $meta"
     fi
     vm_log "resolving $meta: updating the package lists"
-    vm_as_root env DEBIAN_FRONTEND=noninteractive apt-get update -qq || vm_die "apt-get update failed"
+    update_lists
     kpkg=$(resolve || true)
     [ -n "$kpkg" ] || vm_die "cannot resolve $meta to a versioned kernel package"
 fi
@@ -78,12 +90,16 @@ if [ -z "$deb" ]; then
     # As root, apt would drop to the _apt user, who may not be able to write here.
     if ! (cd "$cache/deb" && apt-get download -q -o APT::Sandbox::User="$(id -un)" "$kpkg" >&2); then
         # Stale lists name a version the archive no longer holds: refresh them once.
-        vm_as_root env DEBIAN_FRONTEND=noninteractive apt-get update -qq || vm_die "apt-get update failed"
+        update_lists
         kpkg=$(resolve || true)
-        [ -n "$kpkg" ] || vm_die "cannot resolve $meta"
+        [ -n "$kpkg" ] || use_cached_or_die "cannot resolve $meta"
         tree="$cache/$kpkg"
+        if [ -f "$tree/.complete" ]; then
+            echo "$kpkg" >"$cache/current"
+            report "$tree"
+        fi
         (cd "$cache/deb" && apt-get download -q -o APT::Sandbox::User="$(id -un)" "$kpkg" >&2) \
-            || vm_die "apt-get download $kpkg failed"
+            || use_cached_or_die "apt-get download $kpkg failed"
     fi
     deb=$(ls "$cache/deb/${kpkg}_"*.deb | head -n 1)
 fi

@@ -10,6 +10,8 @@ mount -t sysfs sysfs /sys
 mount -t devtmpfs devtmpfs /dev
 mount -t tmpfs tmpfs /tmp
 mount -t tmpfs tmpfs /run
+mkdir -p /dev/shm /dev/pts /var/tmp /var/lib
+mount -t tmpfs tmpfs /dev/shm
 # The kernel's built-in /dev/console may be missing; devtmpfs now has one.
 exec </dev/console >/dev/console 2>&1
 [ -f /etc/suspd-vm/env ] && . /etc/suspd-vm/env
@@ -56,6 +58,6 @@ if [ ! -f /etc/suspd-vm/cmd ]; then
     finish 127
 fi
 echo "SUSPD-VM running: $(cat /etc/suspd-vm/cmd)"
-cd /tmp
+cd /tmp || finish 126
 sh /etc/suspd-vm/cmd
 finish $?

@@ -111,6 +111,14 @@ while IFS= read -r f; do
         177ELF) copy_deps "$f" ;;
     esac
 done <"$stage.files"
+# Debug information only makes the image bigger and slower to pack (strip is optional).
+if command -v strip >/dev/null 2>&1; then
+    find "$stage" -type f ! -path "$stage/lib/modules/*" ! -path "$stage/bin/busybox" | while IFS= read -r f; do
+        case $(head -c 4 "$f" | od -An -c | tr -d ' ') in
+            177ELF) strip --strip-debug "$f" 2>/dev/null || true ;;
+        esac
+    done
+fi
 ld_path=$(sort -u "$stage.libdirs" | paste -sd: -)
 printf 'export LD_LIBRARY_PATH=%s\n' "$ld_path" >"$stage/etc/suspd-vm/env"
 rm -f "$stage.libdirs" "$stage.files"
@@ -118,4 +126,5 @@ rm -f "$stage.libdirs" "$stage.files"
 mkdir -p "$(dirname "$out")"
 (cd "$stage" && find . | LC_ALL=C sort | "$bb" cpio -o -H newc 2>/dev/null) | gzip -1 >"$out.tmp"
 mv "$out.tmp" "$out"
+# shellcheck disable=SC2086  # one word per module name
 vm_log "wrote $out ($(du -k "$out" | cut -f1) KiB; modules:$(printf ' %s' $modules))"

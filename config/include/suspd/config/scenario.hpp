@@ -21,7 +21,7 @@ struct RoadSpec {
     sim::Iso8608RoadParams iso{};
     std::string csv;            // path, for type csv
 };
-std::shared_ptr<const sim::Road> make_road(const RoadSpec& r);
+std::unique_ptr<sim::Road> make_road(const RoadSpec& r);
 
 struct Scenario {
     std::string name;

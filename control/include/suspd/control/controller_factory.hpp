@@ -7,6 +7,8 @@
 namespace suspd::control {
 
 // \note Not real-time safe (allocates once). Ts is the control period in seconds.
+// Throws std::invalid_argument (message names the offending value) when the model, valve,
+// gains (check_gains) or Ts are invalid; the passive controller checks only the valve.
 std::unique_ptr<Controller> make_controller(ControllerKind kind, const DesignModel& model,
                                             const ValveRange& valve, const Gains& gains,
                                             double Ts);

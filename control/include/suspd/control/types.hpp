@@ -48,6 +48,10 @@ struct Gains {
 // Returns nullptr when the gains satisfy Eq. (31) and are usable, else a static
 // message naming the offending gain. Pure; safe to call anywhere.
 const char* check_gains(const Gains& g) noexcept;
+// Same contract for the valve (finite, u_min < u_max, u0 inside) and the design model
+// (finite, ms0 > 0, ks >= 0, g() > 0: the control law divides by g).
+const char* check_valve_range(const ValveRange& v) noexcept;
+const char* check_design_model(const DesignModel& m) noexcept;
 
 // Reference trajectory (xd, its first and second derivative), Eq. (27).
 struct Reference {

@@ -27,4 +27,26 @@ struct SimArgs {
 void add_sim_command(CLI::App& app, SimArgs& args);
 int run_sim_command(const SimArgs& args);
 
+struct RunArgs {
+    std::string config;
+    std::string backend;      // comedi | sim; empty: the config's daq.backend
+    std::string arm;          // controller to arm once zeroing is done; empty: wait IDLE
+    double duration = 0.0;    // s; 0: until SIGTERM
+    std::string record;       // recording file, from the first tick
+    std::string stats_json;   // figures written on exit
+    bool allow_degraded = false;
+    std::vector<std::string> sets;
+};
+void add_run_command(CLI::App& app, RunArgs& args);
+int run_run_command(const RunArgs& args);
+
+struct SafeOutputArgs {
+    std::string config;
+    std::string backend;
+};
+// `suspd safe-output`: open the DAQ and write the safe voltage (systemd ExecStopPost=,
+// so that even a killed daemon leaves the valve safe).
+void add_safe_output_command(CLI::App& app, SafeOutputArgs& args);
+int run_safe_output_command(const SafeOutputArgs& args);
+
 }  // namespace suspd::daemon

@@ -52,5 +52,7 @@ struct ChannelMap {
 // Returns an empty string when the map is usable on a card with `counters`
 // counters and `ai_channels` analog inputs, else the reason (e.g. a third counter).
 std::string check_channel_map(const ChannelMap& m, int counters = 2, int ai_channels = 32);
+// The same with the number of AO channels too (the 3-argument form assumes the 6229's 4).
+std::string check_channel_map(const ChannelMap& m, int counters, int ai_channels, int ao_channels);
 
 }  // namespace suspd::drivers

@@ -16,17 +16,43 @@ struct AirSpringParams {
 //   V(a)  = V0 + (pi D^2/4) a + pi (28 r/90 + pi D/8) a^2/2
 //   ka(a, P) = P dAe/da + gamma P0 V0^gamma Ae(a)^2 / V(a)^(gamma+1)
 // The model is meaningless once Ae nears zero (a ~ -0.041 m with Table 1).
-// \note Every method is real-time safe (no allocation, no exception).
+// \note Every method is real-time safe (no allocation, no exception). The small ones are
+// inline: the plant calls them at every RK4 stage.
 class AirSpring {
 public:
     explicit AirSpring(const AirSpringParams& p) noexcept;
-    double Ae(double a) const noexcept;       // m^2, effective area at deflection a = zs - zu
-    double dAe_da() const noexcept;           // m
-    double V(double a) const noexcept;        // m^3
+    // Eq. (6): the effective area is linear in the deflection.
+    double Ae(double a) const noexcept { return A0_ + c_ * a; }  // m^2, at deflection a = zs - zu
+    double dAe_da() const noexcept { return c_; }                // m
+    // Eq. (6): V(a) = V0 + the integral of Ae from 0 to a.
+    double V(double a) const noexcept { return p_.V0 + a * (A0_ + 0.5 * c_ * a); }  // m^3
     double ka(double a, double P) const noexcept;  // N/m at gauge pressure P (Pa)
+
     // The pressure-independent (gas compression) part of ka:
     // gamma P0 V0^gamma Ae(a)^2 / V(a)^(gamma+1), so ka(a, P) = P dAe/da + gas_stiffness(a).
     double gas_stiffness(double a) const noexcept;
+    // The same from the volume factor vf = (V0/V(a))^(gamma+1), its only transcendental part:
+    // gamma P0 V0^gamma Ae^2 / V^(gamma+1) = (gamma P0/V0) Ae^2 vf.
+    double gas_stiffness(double a, double vf) const noexcept {
+        const double A = Ae(a);
+        return k_gas0_ * A * A * vf;
+    }
+    double volume_factor(double a) const noexcept;
+    // volume_factor(a) from f_ref = volume_factor(a_ref) and inv_V_ref = 1/V(a_ref) at a nearby
+    // a_ref, without exp/log: (V_ref/V)^(gamma+1) = (1 + d)^-(gamma+1), d = V/V_ref - 1, by its
+    // binomial series to d^5 while |d| < 1e-3 (for gamma <= 1.7 the remainder is below 2e-17
+    // relative: exact to rounding), else evaluated directly. The plant's RK4 stages lie this close to their start.
+    double volume_factor_near(double a, double inv_V_ref, double f_ref) const noexcept {
+        const double d = V(a) * inv_V_ref - 1.0;
+        if (!(d < 1.0e-3 && d > -1.0e-3)) return volume_factor(a);
+        // Estrin's scheme: a shorter dependency chain than Horner (this sits on the RK4 stages'
+        // critical path).
+        const double d2 = d * d;
+        const double lo = 1.0 + d * bin_[1];
+        const double mid = bin_[2] + d * bin_[3];
+        const double hi = bin_[4] + d * bin_[5];
+        return f_ref * (lo + d2 * (mid + d2 * hi));
+    }
     const AirSpringParams& params() const noexcept { return p_; }
 
 private:
@@ -35,6 +61,7 @@ private:
     double k_gas0_;  // gamma P0 / V0 = gamma P0 V0^gamma / V0^(gamma+1), N/m^5
     double inv_V0_;  // 1/V0
     double gp1_;     // gamma + 1
+    double bin_[6];  // binomial coefficients C(-(gamma+1), k) of (1 + d)^-(gamma+1), bin_[0] = 1
 };
 
 }  // namespace suspd::sim

@@ -7,7 +7,7 @@ namespace suspd::sim {
 
 // Where in the step a derivative is evaluated: t, t + h/2 (twice), t + h. Lets a caller
 // precompute its time-dependent inputs once per node instead of once per stage.
-enum class Rk4Node { Start, Mid, End };
+enum class Rk4Node { Start = 0, Mid = 1, End = 2 };
 
 template <std::size_t N>
 using Rk4State = std::array<double, N>;

@@ -18,6 +18,12 @@ struct SineRoadParams { double amplitude = 0.02; double freq = 0.5; };
 // Eq. (48), the printed polynomial times `scale`, plus the roughness d(t) if `rough`.
 struct BumpRoadParams { double scale = 0.2; bool rough = true; };
 // ISO 8608 random road: class 'A'..'H', vehicle speed, seed, spatial band.
+// zr(t) = sum_i A_i sin(2 pi n_i speed t + phi_i) over `components` bins of [n_min, n_max]
+// (log-spaced, centre the geometric mean; or uniform, centre the midpoint), with
+// A_i^2/2 = integral of Gd over bin i, Gd(n) = Gd(n0) (n/n0)^-2, n0 = 0.1 cycles/m,
+// Gd(n0) = 16e-6 * 4^(class - 'A') m^3 (the geometric means of ISO 8608's classes), and the
+// phases phi_i uniform in [0, 2 pi) from Rng(seed). The variance is therefore exactly
+// Gd(n0) n0^2 (1/n_min - 1/n_max), and each class up doubles every value.
 struct Iso8608RoadParams {
     char road_class = 'A';
     double speed = 10.0;        // m/s
@@ -25,8 +31,12 @@ struct Iso8608RoadParams {
     double n_min = 0.011;       // cycles/m
     double n_max = 2.83;        // cycles/m
     int components = 200;       // sum of sinusoids
+    bool log_spaced = true;     // false: uniform bins
 };
 
+// The factories validate their parameters (std::invalid_argument on nonsense: a negative
+// scale, an unknown class, n_max <= n_min, speed <= 0, components < 1, a period <= 0,
+// sampled vectors empty, of different sizes, non-finite, or t not strictly increasing).
 std::unique_ptr<Road> make_sine_road(const SineRoadParams& p);
 std::unique_ptr<Road> make_bump_road(const BumpRoadParams& p);
 std::unique_ptr<Road> make_iso8608_road(const Iso8608RoadParams& p);
@@ -34,8 +44,13 @@ std::unique_ptr<Road> make_iso8608_road(const Iso8608RoadParams& p);
 std::unique_ptr<Road> make_sampled_road(std::vector<double> t, std::vector<double> zr);
 // Reads "t,zr" rows (a header line allowed, '#' comments). Throws std::runtime_error
 // "FILE:LINE: ..." on a malformed row, non-monotonic time, or an empty file.
+// Details: '#' starts a comment anywhere on a line; blank lines are skipped; the first
+// content line is a header if none of its fields is a number; a row is exactly two finite
+// numbers separated by a comma (spaces allowed); t must increase strictly. An empty file
+// reports its last line (0 if it has none); a file that cannot be opened gives "FILE: ...".
 std::unique_ptr<Road> load_csv_road(const std::string& path);
-// Repeats `inner` with the given period (for a daemon running longer than the scenario).
+// Repeats `inner` with the given period (for a daemon running longer than the scenario):
+// zr(t) = inner(t mod period), t mod period in [0, period).
 std::unique_ptr<Road> make_repeating_road(std::unique_ptr<Road> inner, double period);
 
 }  // namespace suspd::sim

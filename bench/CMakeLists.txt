@@ -1,0 +1,8 @@
+# Benchmarks: plain executables, not registered with CTest (they measure wall-clock time).
+# Catch2's BENCHMARK is used; Google Benchmark is not assumed to be installed.
+if(NOT TARGET Catch2::Catch2)
+  find_package(Catch2 2 REQUIRED)
+endif()
+
+add_executable(suspd_bench_control bench_control.cpp)
+target_link_libraries(suspd_bench_control PRIVATE suspd_control Catch2::Catch2)

@@ -1,0 +1,64 @@
+// The daemon's configuration (config/bench.yaml for the bench, config/sim.yaml for the
+// simulated bench): every key has a type, unit, default and bounds; unknown keys are errors.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "suspd/config/error.hpp"
+#include "suspd/config/supervisor_limits.hpp"
+#include "suspd/control/estimator.hpp"
+#include "suspd/control/types.hpp"
+#include "suspd/drivers/channel_map.hpp"
+
+namespace suspd::config {
+
+struct LoopSettings {
+    double rate_hz = 1000.0;
+    int priority = 80;          // SCHED_FIFO priority
+    int cpu = -1;               // CPU to pin the loop thread to (-1: none)
+    std::string controller = "smc-ndob";  // selected at start (armed only on request)
+    int prefault_stack_kib = 512;
+    int prefault_heap_kib = 4096;
+};
+
+struct SocketSettings {
+    std::string path = "/run/suspd/control.sock";
+    std::string group;          // chown the socket to this group (empty: leave it)
+};
+
+struct RecordingSettings {
+    std::string dir = "/var/lib/suspd";  // where relative recording paths go
+    int queue_ticks = 65536;    // telemetry queue capacity (ticks)
+    int block_ticks = 256;      // ticks per recording block
+};
+
+struct SimSettings {
+    std::string scenario = "paper-bump";
+    bool repeat = true;          // the road repeats when the daemon outlives the scenario
+};
+
+struct DaemonConfig {
+    std::string file;
+    std::string text;           // the file as read (goes into every recording's header)
+    std::string backend = "comedi";
+    drivers::ChannelMap channels{};
+    LoopSettings loop{};
+    control::DesignModel model{};
+    control::Gains gains{};
+    std::string gains_file;     // when set, gains come from (and SIGHUP reloads) this file
+    control::EstimatorParams estimator{};
+    SupervisorLimits supervisor{};
+    SocketSettings socket{};
+    RecordingSettings recording{};
+    SimSettings sim{};
+};
+
+// Throws ConfigError with file:line:col, key and allowed range.
+DaemonConfig load_daemon_config(const std::string& path, const std::vector<Override>& sets = {});
+// Re-reads only the gains (SIGHUP): from gains_file if set, else the config file's `gains:`.
+control::Gains reload_gains(const DaemonConfig& cfg);
+// Validates gains given as key=value strings (socket `gains set`) on top of `base`;
+// the error names the key and the allowed range, exactly like the files.
+control::Gains apply_gain_overrides(const control::Gains& base, const std::vector<Override>& kv);
+
+}  // namespace suspd::config

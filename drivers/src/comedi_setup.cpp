@@ -1,0 +1,191 @@
+// ComediDaq set-up (non-real-time): subdevices, ranges, calibration, counters, the tick's list.
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "suspd/drivers/ai_layout.hpp"
+#include "suspd/drivers/comedi_daq.hpp"
+
+namespace suspd::drivers {
+namespace {
+
+std::string str(int v) { return std::to_string(v); }
+
+unsigned aref_bits(Aref a) noexcept {
+    switch (a) {
+        case Aref::Ground: return AREF_GROUND;
+        case Aref::Common: return AREF_COMMON;
+        case Aref::Diff: return AREF_DIFF;
+        case Aref::Other: return AREF_OTHER;
+    }
+    return AREF_GROUND;
+}
+
+// Releases a parsed calibration on every path out of load_calibration().
+struct CalibrationGuard {
+    const ComediApi& api;
+    ComediCalibration* cal;
+    ~CalibrationGuard() {
+        if (cal != nullptr) api.cleanup_calibration(cal);
+    }
+};
+
+}  // namespace
+
+void ComediDaq::find_subdevices(ComediHandle h, const ChannelMap& map) {
+    const char* name = api_.get_board_name(h);
+    board_ = name != nullptr ? name : "";
+    const std::string where = "board '" + board_ + "' on " + map.device;
+    if (!map.board.empty() && board_ != map.board)
+        throw DaqError("board mismatch on " + map.device + ": the card is '" + board_ + "' but the channel map expects '" +
+                       map.board + "'. Use the right device, or set `board` in the channel map if this card is intended");
+
+    ai_sub_ = api_.find_subdevice_by_type(h, COMEDI_SUBD_AI, 0);
+    if (ai_sub_ < 0) throw DaqError(where + " has no analog-input subdevice: the accelerometer cannot be read");
+    ao_sub_ = api_.find_subdevice_by_type(h, COMEDI_SUBD_AO, 0);
+    if (ao_sub_ < 0) throw DaqError(where + " has no analog-output subdevice: the valve cannot be driven");
+
+    // The second counter is the next COUNTER subdevice after the first.
+    counter_sub_ = {-1, -1};
+    counter_sub_[0] = api_.find_subdevice_by_type(h, COMEDI_SUBD_COUNTER, 0);
+    if (counter_sub_[0] >= 0)
+        counter_sub_[1] = api_.find_subdevice_by_type(h, COMEDI_SUBD_COUNTER, static_cast<unsigned>(counter_sub_[0] + 1));
+    const int n_counters = counter_sub_[0] < 0 ? 0 : (counter_sub_[1] < 0 ? 1 : 2);
+
+    const int ai_n = api_.get_n_channels(h, static_cast<unsigned>(ai_sub_));
+    const int ao_n = api_.get_n_channels(h, static_cast<unsigned>(ao_sub_));
+    if (std::string r = check_channel_map(map, n_counters, ai_n < 0 ? 0 : ai_n, ao_n < 0 ? 0 : ao_n); !r.empty())
+        throw DaqError("the channel map does not fit " + where + " (" + str(n_counters) + " counters, " + str(ai_n) +
+                       " AI, " + str(ao_n) + " AO channels): " + r);
+
+    counter_used_ = {false, false};
+    for (Signal s : {Signal::Chassis, Signal::Wheel, Signal::Road}) {
+        const PositionChannel& p = *position_channel(map, s);
+        if (p.kind != PositionChannel::Kind::Counter) continue;
+        const auto k = static_cast<std::size_t>(p.counter.counter);
+        counter_used_[k] = true;
+        // count, load A, load B: the quadrature set-up writes all three.
+        const int n = api_.get_n_channels(h, static_cast<unsigned>(counter_sub_[k]));
+        if (n < 3)
+            throw DaqError(where + ": counter subdevice " + str(counter_sub_[k]) + " (counter " + str(p.counter.counter) +
+                           ", " + to_string(s) + " encoder) has " + str(n) +
+                           " channels, not the 3 of an NI general-purpose counter: is this an M-series board?");
+    }
+}
+
+void ComediDaq::check_ranges(ComediHandle h, const ChannelMap& map) {
+    slots_ = make_ai_slots(map);
+    const auto ai = static_cast<unsigned>(ai_sub_);
+    for (int i = 0; i < slots_.count; ++i) {
+        const Signal s = slots_.signal[static_cast<std::size_t>(i)];
+        const AnalogInput& a = *analog_input(map, s);
+        const int n = api_.get_n_ranges(h, ai, static_cast<unsigned>(a.channel));
+        if (a.range >= n)
+            throw DaqError(std::string(to_string(s)) + ": AI range " + str(a.range) + " does not exist on AI channel " +
+                           str(a.channel) + " of board '" + board_ + "' (ranges 0.." + str(n - 1) +
+                           "; 0 = +-10 V on the 6229): fix `range` in the channel map");
+    }
+    slots_.maxdata = api_.get_maxdata(h, ai, slots_.count > 0 ? static_cast<unsigned>(analog_input(map, slots_.signal[0])->channel) : 0u);
+
+    const int n = api_.get_n_ranges(h, static_cast<unsigned>(ao_sub_), static_cast<unsigned>(map.valve.channel));
+    if (map.valve.range >= n)
+        throw DaqError("valve: AO range " + str(map.valve.range) + " does not exist on AO channel " +
+                       str(map.valve.channel) + " of board '" + board_ + "' (ranges 0.." + str(n - 1) +
+                       "): fix the valve's `range` in the channel map");
+    ao_maxdata_ = api_.get_maxdata(h, static_cast<unsigned>(ao_sub_), static_cast<unsigned>(map.valve.channel));
+}
+
+void ComediDaq::load_calibration(ComediHandle h, const ChannelMap& map) {
+    std::string path = map.calibration_file;
+    if (path.empty()) {
+        char* p = api_.get_default_calibration_path(h);
+        if (p != nullptr) path = p;
+        std::free(p);
+    }
+    CalibrationGuard cal{api_, path.empty() ? nullptr : api_.parse_calibration_file(path.c_str())};
+    if (cal.cal == nullptr)
+        warnings_.push_back("no soft calibration for " + map.device + " (cannot read '" + path +
+                            "'): using the nominal conversion, which carries gain errors of a few percent. "
+                            "Run `sudo comedi_soft_calibrate -f " + map.device + "` once to create it");
+
+    auto converter = [&](unsigned sub, const AnalogInput* a, ComediDirection dir, const std::string& what, Poly& out) {
+        const auto chan = static_cast<unsigned>(a != nullptr ? a->channel : map.valve.channel);
+        const auto range = static_cast<unsigned>(a != nullptr ? a->range : map.valve.range);
+        if (cal.cal != nullptr && api_.get_softcal_converter(sub, chan, range, dir, cal.cal, &out) == 0) return;
+        if (cal.cal != nullptr)
+            warnings_.push_back("calibration file '" + path + "' has no entry for " + what +
+                                ": using its nominal conversion; re-run `comedi_soft_calibrate -f " + map.device + "`");
+        if (api_.get_hardcal_converter(h, sub, chan, range, dir, &out) != 0)
+            throw DaqError("no conversion polynomial for " + what + " of board '" + board_ + "' (neither soft nor hard "
+                           "calibration): run `comedi_soft_calibrate -f " + map.device + "`");
+    };
+    for (int i = 0; i < slots_.count; ++i) {
+        const auto u = static_cast<std::size_t>(i);
+        const AnalogInput* a = analog_input(map, slots_.signal[u]);
+        converter(static_cast<unsigned>(ai_sub_), a, ComediDirection::ToPhysical,
+                  std::string("AI channel ") + str(a->channel) + " range " + str(a->range) + " (" +
+                      to_string(slots_.signal[u]) + ")",
+                  slots_.to_volts[u]);
+    }
+    converter(static_cast<unsigned>(ao_sub_), nullptr, ComediDirection::FromPhysical,
+              "AO channel " + str(map.valve.channel) + " range " + str(map.valve.range) + " (valve)", ao_poly_);
+}
+
+void ComediDaq::configure_counter(ComediHandle h, int counter, const char* signal, int pfi_a, int pfi_b, int pfi_z) {
+    const auto sub = static_cast<unsigned>(counter_sub_[static_cast<std::size_t>(counter)]);
+    auto check = [&](int r, const char* call) {
+        if (r < 0) {
+            const int err = api_.last_errno();
+            throw DaqError("configuring counter " + str(counter) + " (subdevice " + str(static_cast<int>(sub)) + ") for the " +
+                           signal + " encoder: " + call + " failed: " + (err != 0 ? std::strerror(err) : "unknown error") +
+                           ". Is the ni_tio module loaded, and is the board an M-series?");
+        }
+    };
+    // COMEDI.md, "Quadrature encoder on a counter (X4)", steps 1-6.
+    check(api_.reset(h, sub), "comedi_reset");
+    for (unsigned ch = 0; ch < 3; ++ch)  // count, load A, load B
+        check(api_.data_write(h, sub, ch, 0, 0, 0), "comedi_data_write");
+    for (unsigned gate = 0; gate < 2; ++gate)
+        check(api_.set_gate_source(h, sub, 0, gate, NI_GPCT_DISABLED_GATE_SELECT), "comedi_set_gate_source");
+    // The driver never initialises A/B/Z routing: always set it.
+    const auto pfi = [](int pin) { return static_cast<unsigned>(NI_GPCT_PFI_OTHER_SELECT(pin)); };
+    check(api_.set_other_source(h, sub, 0, NI_GPCT_SOURCE_ENCODER_A, pfi(pfi_a)), "comedi_set_other_source(A)");
+    check(api_.set_other_source(h, sub, 0, NI_GPCT_SOURCE_ENCODER_B, pfi(pfi_b)), "comedi_set_other_source(B)");
+    check(api_.set_other_source(h, sub, 0, NI_GPCT_SOURCE_ENCODER_Z,
+                                pfi_z < 0 ? static_cast<unsigned>(NI_GPCT_DISABLED_OTHER_SELECT) : pfi(pfi_z)),
+          "comedi_set_other_source(Z)");
+    unsigned mode = NI_GPCT_COUNTING_MODE_QUADRATURE_X4_BITS | NI_GPCT_COUNTING_DIRECTION_HW_UP_DOWN_BITS;  // 0x2030000
+    if (pfi_z >= 0) mode |= NI_GPCT_INDEX_ENABLE_BIT | NI_GPCT_INDEX_PHASE_HIGH_A_HIGH_B_BITS;
+    check(api_.set_counter_mode(h, sub, 0, mode), "comedi_set_counter_mode");
+    check(api_.arm(h, sub, NI_GPCT_ARM_IMMEDIATE), "comedi_arm");
+}
+
+void ComediDaq::build_insn_list(const ChannelMap& map) {
+    insns_ = {};
+    std::size_t n = 0;
+    // One INSN_READ per AI channel (on M-series each read selects, converts and polls).
+    for (int i = 0; i < slots_.count; ++i) {
+        const auto u = static_cast<std::size_t>(i);
+        const AnalogInput& a = *analog_input(map, slots_.signal[u]);
+        comedi_insn& in = insns_[n++];
+        in.insn = INSN_READ;
+        in.n = 1;
+        in.data = &ai_data_[u];
+        in.subdev = static_cast<unsigned>(ai_sub_);
+        in.chanspec = CR_PACK(static_cast<unsigned>(a.channel), static_cast<unsigned>(a.range), aref_bits(a.aref));
+    }
+    // One INSN_READ of channel 0 (the count) per counter in use; lsampl data, 32 bits.
+    for (std::size_t k = 0; k < 2; ++k) {
+        if (!counter_used_[k]) continue;
+        comedi_insn& in = insns_[n++];
+        in.insn = INSN_READ;
+        in.n = 1;
+        in.data = &counter_data_[k];
+        in.subdev = static_cast<unsigned>(counter_sub_[k]);
+        in.chanspec = CR_PACK(0u, 0u, 0u);
+    }
+    list_.n_insns = static_cast<unsigned>(n);
+    list_.insns = insns_.data();
+}
+
+}  // namespace suspd::drivers

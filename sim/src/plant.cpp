@@ -1,0 +1,200 @@
+#include "suspd/sim/plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "suspd/sim/regulator.hpp"
+#include "suspd/sim/rk4.hpp"
+
+namespace suspd::sim {
+namespace {
+
+// sin, cos of x + y from those of x and y.
+template <class P>
+P rotate(P x, P y) noexcept {
+    return P{x.s * y.c + x.c * y.s, x.c * y.c - x.s * y.s};
+}
+
+template <class P>
+P exact_phase(double w, double t) noexcept {
+    return P{std::sin(w * t), std::cos(w * t)};
+}
+
+}  // namespace
+
+Plant::Plant(const PlantParams& p) : p_(p), air_(p.air) {
+    validate_plant_params(p_);
+    w_d1_ = 2.0 * std::numbers::pi * p_.d1_freq;
+    inv_mu_ = 1.0 / p_.mu;
+    Aas_kin_ = p_.Aas * p_.kin;
+    // Deviation coordinates about the equilibrium at ms0: the contact force is
+    // (ms0 + mu) g - kt (zu - zr) >= 0 whatever the mass does later (a weight change shows up
+    // in zu, not here), so the tire pulls at most (ms0 + mu) g (MODEL.md §2).
+    Ft_max_ = (p_.ms0 + p_.mu) * p_.g;
+    reset();
+}
+
+void Plant::reset() noexcept {
+    PlantState rest{};
+    rest.uv = p_.u0;
+    reset(rest);
+}
+
+void Plant::reset(const PlantState& s) noexcept {
+    bad_ = nullptr;
+    if (!std::isfinite(s.x1)) bad_ = "x1";
+    else if (!std::isfinite(s.x2)) bad_ = "x2";
+    else if (!std::isfinite(s.x3)) bad_ = "x3";
+    else if (!std::isfinite(s.x4)) bad_ = "x4";
+    else if (!std::isfinite(s.uv)) bad_ = "uv";
+    if (bad_ == nullptr) {
+        s_ = s;
+    } else {
+        s_ = PlantState{};
+        s_.uv = p_.u0;
+    }
+    t_ = 0.0;
+    pm_ = Phase{};  // sin 0, cos 0
+    pd_ = Phase{};
+    since_anchor_ = 0;
+    rot_h_ = -1.0;
+    last_road_ = nullptr;
+    last_zr_ = 0.0;
+    settle(make_node(s_.uv, 0.0, pm_, pd_), {s_.x1, s_.x2, s_.x3, s_.x4}, true);
+}
+
+Plant::Node Plant::make_node(double uv, double zr, Phase m, Phase d) const noexcept {
+    Node n{};
+    // Section 4.1: ms(t) = ms0 + mass_amp sin(mass_omega t); Eq. (12): d1 = d1_amp sin(2 pi f t).
+    n.ms = p_.ms0 + p_.mass_amp * m.s;
+    n.inv_ms = 1.0 / n.ms;
+    n.d1 = p_.d1_amp * d.s;
+    n.zr = zr;
+    n.P = p_.kin * uv;                 // Eq. (9): P = kin u (gauge)
+    n.Fu = Aas_kin_ * (uv - p_.u0);    // Eqs. (8)-(9) about the bias: Fu = Aas kin (u - u0)
+    // The mass change as inertia only (the paper), or also as weight.
+    n.weight = p_.mass_weight ? (n.ms - p_.ms0) * p_.g : 0.0;
+    return n;
+}
+
+void Plant::set_rotations(double h) noexcept {
+    rot_h_ = h;
+    rm_half_ = exact_phase<Phase>(p_.mass_omega, 0.5 * h);
+    rm_full_ = exact_phase<Phase>(p_.mass_omega, h);
+    rd_half_ = exact_phase<Phase>(w_d1_, 0.5 * h);
+    rd_full_ = exact_phase<Phase>(w_d1_, h);
+}
+
+void Plant::settle(const Node& n, const std::array<double, 4>& y, bool exact) noexcept {
+    const double a = y[0] - y[2];
+    // The new anchor by the series about the old one (exact to rounding) but every
+    // kAnchorSteps steps exactly, so rounding cannot accumulate: exp and log are the
+    // dominant cost of a step otherwise.
+    anchor_.f = exact ? air_.volume_factor(a) : air_.volume_factor_near(a, anchor_.inv_V, anchor_.f);
+    anchor_.a = a;
+    anchor_.inv_V = 1.0 / air_.V(a);
+    const double ka = n.P * air_.dAe_da() + air_.gas_stiffness(a, anchor_.f);  // Eq. (6)
+    const double Fs = (p_.ks + ka) * a + p_.cs * (y[1] - y[3]);                // Eq. (3)
+    const double Ft_free = p_.kt * (y[2] - n.zr);                              // Eq. (4)
+    out_.acc = (-Fs + n.Fu - n.weight) * n.inv_ms;                             // Eq. (1)
+    out_.Fs = Fs;
+    out_.Fu = n.Fu;
+    out_.Ft = std::min(Ft_free, Ft_max_);  // Eq. (5) with lift-off (MODEL.md §2)
+    out_.ka = ka;
+    out_.ms = n.ms;
+    out_.static_load = (n.ms + p_.mu) * p_.g;
+    out_.Ft_max = Ft_max_;
+    out_.zr = n.zr;
+    out_.d1 = n.d1;
+    out_.liftoff = Ft_free >= Ft_max_;
+}
+
+bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
+    if (!(h > 0.0) || !std::isfinite(h)) {
+        bad_ = "h";
+        return false;
+    }
+    if (!std::isfinite(u_cmd)) {
+        bad_ = "u";
+        return false;
+    }
+    const double u = std::clamp(u_cmd, p_.u_min, p_.u_max);
+    const double t0 = t_;
+    const double tm = t0 + 0.5 * h;  // the same expressions rk4_step uses
+    const double t1 = t0 + h;
+
+    // Regulator voltage at the three nodes, exact for the held command.
+    const double tau = p_.tau_v, slew = p_.slew_v_per_s;
+    const bool ideal_valve = tau <= 0.0 && slew <= 0.0;
+    const double uv_s = ideal_valve ? u : regulator_voltage(s_.uv, u, tau, slew, 0.0);
+    const double uv_m = ideal_valve ? u : regulator_voltage(s_.uv, u, tau, slew, 0.5 * h);
+    const double uv_e = ideal_valve ? u : regulator_voltage(s_.uv, u, tau, slew, h);
+
+    // Phases at t + h/2 and t + h by rotation (sin(x + y) = sin x cos y + cos x sin y), and
+    // exactly every kAnchorSteps steps so that rounding cannot accumulate (|error| < 1e-14);
+    // the air spring's volume factor likewise (settle()).
+    const bool exact = h != rot_h_ || since_anchor_ + 1 >= kAnchorSteps;
+    if (h != rot_h_) set_rotations(h);
+    const Phase pm_e = exact ? exact_phase<Phase>(p_.mass_omega, t1) : rotate(pm_, rm_full_);
+    const Phase pd_e = exact ? exact_phase<Phase>(w_d1_, t1) : rotate(pd_, rd_full_);
+
+    const double zr0 = (&road == last_road_) ? last_zr_ : road.zr(t0);
+    const double zr1 = road.zr(t1);
+    const Node nodes[3] = {make_node(uv_s, zr0, pm_, pd_),
+                           make_node(uv_m, road.zr(tm), rotate(pm_, rm_half_), rotate(pd_, rd_half_)),
+                           make_node(uv_e, zr1, pm_e, pd_e)};
+
+    // The stage derivative, Eqs. (1)-(6), (12); a = x1 - x3. Everything it reads is copied
+    // into the closure (one pointer away, not two), and it is inlined into the four stages
+    // (GCC would otherwise call it: ~10 % of a step).
+    struct Stage {
+        const Node* nodes;
+        const AirSpring* air;
+        VolumeAnchor an;
+        double c, ks, cs, kt, inv_mu, Ft_max;
+    };
+    const Stage st{nodes, &air_, anchor_, air_.dAe_da(), p_.ks, p_.cs, p_.kt, inv_mu_, Ft_max_};
+    auto rates = [st](Rk4Node node, double, const Rk4State<4>& y) noexcept __attribute__((always_inline)) -> Rk4State<4> {
+        const Node& n = st.nodes[static_cast<int>(node)];
+        const double a = y[0] - y[2];
+        const double vf = a == st.an.a ? st.an.f : st.air->volume_factor_near(a, st.an.inv_V, st.an.f);
+        const double ka = n.P * st.c + st.air->gas_stiffness(a, vf);    // Eq. (6)
+        const double Fs = (st.ks + ka) * a + st.cs * (y[1] - y[3]);      // Eq. (3) (+ optional damper)
+        const double Ft = std::min(st.kt * (y[2] - n.zr), st.Ft_max);    // Eqs. (4)-(5), lift-off as MODEL.md §2
+        return {y[1] + n.d1,                          // Eq. (12): x1' = x2 + d1
+                (-Fs + n.Fu - n.weight) * n.inv_ms,   // Eq. (1)
+                y[3],                                 // x3' = x4
+                (Fs - Ft - n.Fu) * st.inv_mu};        // Eq. (2)
+    };
+    const Rk4State<4> y = rk4_step<4>(rates, t0, {s_.x1, s_.x2, s_.x3, s_.x4}, h);
+
+    const char* bad = nullptr;
+    if (!std::isfinite(y[0])) bad = "x1";
+    else if (!std::isfinite(y[1])) bad = "x2";
+    else if (!std::isfinite(y[2])) bad = "x3";
+    else if (!std::isfinite(y[3])) bad = "x4";
+    else if (!std::isfinite(uv_e)) bad = "uv";
+    if (bad != nullptr) {
+        bad_ = bad;
+        return false;
+    }
+    bad_ = nullptr;
+    s_.x1 = y[0];
+    s_.x2 = y[1];
+    s_.x3 = y[2];
+    s_.x4 = y[3];
+    s_.uv = uv_e;
+    t_ = t1;
+    pm_ = pm_e;
+    pd_ = pd_e;
+    since_anchor_ = exact ? 0 : since_anchor_ + 1;
+    last_road_ = &road;
+    last_zr_ = zr1;
+    settle(nodes[2], y, exact);  // the outputs at the end of the step (finite: finite state and inputs)
+    return true;
+}
+
+const char* Plant::nonfinite_state() const noexcept { return bad_; }
+
+}  // namespace suspd::sim

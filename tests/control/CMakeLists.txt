@@ -1,0 +1,15 @@
+# control/ unit tests: one source file per component, one binary.
+suspd_test(suspd_control_tests
+  SOURCES
+    test_iso2631.cpp
+    test_ndob.cpp
+    test_switching.cpp
+    test_smc_ndob.cpp
+    test_smc.cpp
+    test_passive.cpp
+    test_gains.cpp
+    test_estimator.cpp
+    test_metrics.cpp
+    test_no_alloc.cpp
+  LIBS suspd_control
+  LABELS unit control)

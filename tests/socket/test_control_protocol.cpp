@@ -1,0 +1,248 @@
+// The control protocol without a socket: dispatch() for every command and every kind of
+// bad request (each message checked word for word), the reply encoding, and the client's
+// request builder (suspctl's words -> JSON), round-tripped through dispatch().
+//
+// nlohmann's parse_error::byte, used in the "malformed JSON" messages, is the 1-based
+// position of the character the parser stopped at (the end of input counts as size + 1).
+#include <catch2/catch.hpp>
+
+#include "fake_loop.hpp"
+#include "suspd/daemon/control_protocol.hpp"
+
+using nlohmann::json;
+using suspd::daemon::build_request;
+using suspd::daemon::dispatch;
+using suspd::daemon::encode_reply;
+using suspd::daemon::encode_request;
+using suspd::daemon::parse_reply;
+using suspd::daemon::Reply;
+using suspd::daemon::UsageError;
+using suspd::test::FakeLoop;
+using Calls = std::vector<std::string>;
+
+namespace {
+
+// The refusal dispatch() gives for `line`, checking the loop was not called.
+std::string refusal(const std::string& line) {
+    FakeLoop loop;
+    const Reply r = dispatch(loop, line);
+    CHECK_FALSE(r.ok);
+    CHECK(r.data.is_null());
+    CHECK(loop.calls().empty());
+    return r.error;
+}
+
+std::string usage_error(const std::vector<std::string>& words) {
+    try {
+        build_request(words);
+    } catch (const UsageError& e) {
+        return e.what();
+    }
+    FAIL("no UsageError");
+    return {};
+}
+
+}  // namespace
+
+TEST_CASE("dispatch calls the matching LoopControl method for every command", "[socket][protocol]") {
+    FakeLoop loop;
+    SECTION("status returns the loop's status object") {
+        const Reply r = dispatch(loop, R"({"cmd":"status"})");
+        REQUIRE(r.ok);
+        CHECK(r.data == FakeLoop::status_data());
+        CHECK(loop.calls() == Calls{"status"});
+    }
+    SECTION("commands without arguments") {
+        for (const char* cmd : {"arm", "disarm", "reset", "record_stop"}) {
+            const Reply r = dispatch(loop, json{{"cmd", cmd}}.dump());
+            CHECK(r.ok);
+            CHECK(r.error.empty());
+        }
+        CHECK(loop.calls() == Calls{"arm", "disarm", "reset", "record_stop"});
+    }
+    SECTION("controller passes the name") {
+        REQUIRE(dispatch(loop, R"({"cmd":"controller","name":"smc"})").ok);
+        CHECK(loop.calls() == Calls{"controller smc"});
+    }
+    SECTION("gains_set passes every key; numbers arrive as JSON writes them") {
+        // 15 is an integer -> "15"; 0.5 is exact in binary and its shortest form is "0.5".
+        loop.answer("gains_set", Reply{true, "", json{{"tick", 42}}});
+        const Reply r = dispatch(loop, R"({"cmd":"gains_set","values":{"lambda":"12","eta":15,"v1":0.5}})");
+        REQUIRE(r.ok);
+        CHECK(r.data == json{{"tick", 42}});
+        CHECK(loop.calls() == Calls{"gains_set eta=15 lambda=12 v1=0.5"});
+    }
+    SECTION("gains_load and record_start pass the file verbatim") {
+        REQUIRE(dispatch(loop, R"({"cmd":"gains_load","file":"/etc/suspd/gains/paper.yaml"})").ok);
+        REQUIRE(dispatch(loop, R"({"cmd":"record_start","file":"run 1.rec"})").ok);
+        CHECK(loop.calls() == Calls{"gains_load /etc/suspd/gains/paper.yaml", "record_start run 1.rec"});
+    }
+    SECTION("a CRLF line end and surrounding blanks are accepted") {
+        REQUIRE(dispatch(loop, "  {\"cmd\":\"arm\"}  \r").ok);
+        CHECK(loop.calls() == Calls{"arm"});
+    }
+}
+
+TEST_CASE("dispatch passes on the loop's refusals and turns its exceptions into refusals", "[socket][protocol]") {
+    FakeLoop loop;
+    SECTION("a refusal keeps the loop's reason") {
+        loop.answer("controller", Reply{false, "controller can change only while IDLE (state ARMED)", nullptr});
+        const Reply r = dispatch(loop, R"({"cmd":"controller","name":"passive"})");
+        CHECK_FALSE(r.ok);
+        CHECK(r.error == "controller can change only while IDLE (state ARMED)");
+    }
+    SECTION("a refusal without a reason gets one") {
+        loop.answer("arm", Reply{false, "", nullptr});
+        CHECK(dispatch(loop, R"({"cmd":"arm"})").error == "arm refused (no reason given)");
+    }
+    SECTION("a std::exception becomes ok:false with its message") {
+        loop.throw_on("gains_load", "gains file /x.yaml:3:8: key lambda: 0 is out of range [0.1, 1000]");
+        const Reply r = dispatch(loop, R"({"cmd":"gains_load","file":"/x.yaml"})");
+        CHECK_FALSE(r.ok);
+        CHECK(r.error == "gains file /x.yaml:3:8: key lambda: 0 is out of range [0.1, 1000]");
+    }
+    SECTION("anything else thrown is named by the command") {
+        loop.throw_on("reset", "");  // throws an int
+        const Reply r = dispatch(loop, R"({"cmd":"reset"})");
+        CHECK_FALSE(r.ok);
+        CHECK(r.error == "reset failed: unknown exception");
+    }
+    CHECK(loop.calls().size() == 1);
+}
+
+TEST_CASE("dispatch refuses malformed requests with a message naming what is wrong", "[socket][protocol]") {
+    const std::string eg = ": expected one JSON object per line, e.g. {\"cmd\":\"status\"}";
+    SECTION("not JSON") {
+        CHECK(refusal("not json") == "malformed JSON at byte 2" + eg);  // "no" cannot start null
+        CHECK(refusal(R"({"cmd":)") == "malformed JSON at byte 8" + eg);  // 7 bytes, then the end
+        CHECK(refusal(R"({"cmd":"arm"} x)") == "malformed JSON at byte 15" + eg);  // trailing 'x' is byte 15
+        CHECK(refusal("\xff\xfe\x01") == "malformed JSON at byte 1" + eg);
+        CHECK(refusal("{\"cmd\":\"\xff\"}") == "malformed JSON at byte 9" + eg);  // ill-formed UTF-8 at byte 9
+        CHECK(refusal(std::string("\0\x01zz", 4)) == "malformed JSON at byte 1" + eg);
+    }
+    SECTION("empty") {
+        CHECK(refusal("") == "empty request" + eg);
+        CHECK(refusal(" \t\r") == "empty request" + eg);
+    }
+    SECTION("not an object, or no usable cmd") {
+        CHECK(refusal("[1,2]") == "request must be a JSON object, got array");
+        CHECK(refusal("\"status\"") == "request must be a JSON object, got string");
+        CHECK(refusal("{}") == "missing field \"cmd\"");
+        CHECK(refusal(R"({"cmd":5})") == "field \"cmd\" must be a string, got number");
+        CHECK(refusal(R"({"cmd":null})") == "field \"cmd\" must be a string, got null");
+        CHECK(refusal(R"({"cmd":"fly"})") ==
+              "unknown cmd \"fly\" (expected one of: status, arm, disarm, reset, controller, gains_set, "
+              "gains_load, record_start, record_stop)");
+    }
+    SECTION("an echoed name is cut to 64 bytes") {
+        const std::string msg = refusal(json{{"cmd", std::string(100, 'x')}}.dump());
+        CHECK(msg.rfind("unknown cmd \"" + std::string(64, 'x') + "...\" (expected", 0) == 0);
+    }
+    SECTION("unexpected fields") {
+        CHECK(refusal(R"({"cmd":"arm","force":true})") == "unexpected field \"force\" for cmd \"arm\"");
+        CHECK(refusal(R"({"cmd":"controller","name":"smc","now":1})") ==
+              "unexpected field \"now\" for cmd \"controller\"");
+        CHECK(refusal(R"({"cmd":"record_start","file":"a","path":"b"})") ==
+              "unexpected field \"path\" for cmd \"record_start\"");
+    }
+    SECTION("controller: name missing, mistyped or empty") {
+        CHECK(refusal(R"({"cmd":"controller"})") == "missing field \"name\" for cmd \"controller\"");
+        CHECK(refusal(R"({"cmd":"controller","name":3})") ==
+              "field \"name\" of cmd \"controller\" must be a string, got number");
+        CHECK(refusal(R"({"cmd":"controller","name":""})") == "field \"name\" of cmd \"controller\" must not be empty");
+    }
+    SECTION("gains_set: values missing, mistyped, empty, or holding a non-scalar") {
+        CHECK(refusal(R"({"cmd":"gains_set"})") == "missing field \"values\" for cmd \"gains_set\"");
+        CHECK(refusal(R"({"cmd":"gains_set","values":["lambda=12"]})") ==
+              "field \"values\" of cmd \"gains_set\" must be an object of key: value, got array");
+        CHECK(refusal(R"({"cmd":"gains_set","values":{}})") == "field \"values\" of cmd \"gains_set\" must not be empty");
+        CHECK(refusal(R"({"cmd":"gains_set","values":{"lambda":"12","eta":null}})") ==
+              "field \"values.eta\" of cmd \"gains_set\" must be a string or a number, got null");
+        CHECK(refusal(R"({"cmd":"gains_set","values":{"lambda":[12]}})") ==
+              "field \"values.lambda\" of cmd \"gains_set\" must be a string or a number, got array");
+    }
+    SECTION("gains_load / record_start: file missing, mistyped or empty") {
+        CHECK(refusal(R"({"cmd":"gains_load"})") == "missing field \"file\" for cmd \"gains_load\"");
+        CHECK(refusal(R"({"cmd":"gains_load","file":{"a":1}})") ==
+              "field \"file\" of cmd \"gains_load\" must be a string, got object");
+        CHECK(refusal(R"({"cmd":"record_start","file":false})") ==
+              "field \"file\" of cmd \"record_start\" must be a string, got boolean");
+        CHECK(refusal(R"({"cmd":"record_start","file":""})") == "field \"file\" of cmd \"record_start\" must not be empty");
+    }
+}
+
+TEST_CASE("replies are one line of JSON", "[socket][protocol]") {
+    // nlohmann keeps object keys sorted: "data" < "ok", "error" < "ok".
+    CHECK(encode_reply(Reply{true, "", json{{"tick", 5}}}) == "{\"data\":{\"tick\":5},\"ok\":true}\n");
+    CHECK(encode_reply(Reply{}) == "{\"data\":null,\"ok\":true}\n");
+    CHECK(encode_reply(Reply{false, "not IDLE", nullptr}) == "{\"error\":\"not IDLE\",\"ok\":false}\n");
+    // A newline inside a message is escaped, so the reply stays one line.
+    CHECK(encode_reply(Reply{false, "a\nb", nullptr}) == "{\"error\":\"a\\nb\",\"ok\":false}\n");
+    // Invalid UTF-8 (0xFF) is replaced by U+FFFD (EF BF BD) instead of throwing.
+    CHECK(encode_reply(Reply{false, "bad \xff byte", nullptr}) == "{\"error\":\"bad \xEF\xBF\xBD byte\",\"ok\":false}\n");
+}
+
+TEST_CASE("the client parses the server's replies", "[socket][protocol]") {
+    const Reply ok = parse_reply("{\"data\":{\"tick\":5},\"ok\":true}");
+    CHECK(ok.ok);
+    CHECK(ok.data == json{{"tick", 5}});
+    CHECK(parse_reply("{\"ok\":true}").data.is_null());
+    const Reply no = parse_reply("{\"error\":\"not IDLE\",\"ok\":false}");
+    CHECK_FALSE(no.ok);
+    CHECK(no.error == "not IDLE");
+    CHECK_THROWS_WITH(parse_reply("garbage"), "the server's reply is not a JSON object");
+    CHECK_THROWS_WITH(parse_reply("{\"ok\":1}"), "the server's reply has no boolean \"ok\"");
+    CHECK_THROWS_WITH(parse_reply("{\"ok\":false}"), "the server's refusal has no string \"error\"");
+}
+
+TEST_CASE("suspctl's words become requests", "[socket][protocol]") {
+    CHECK(build_request({"status"}) == json{{"cmd", "status"}});
+    CHECK(build_request({"arm"}) == json{{"cmd", "arm"}});
+    CHECK(build_request({"disarm"}) == json{{"cmd", "disarm"}});
+    CHECK(build_request({"reset"}) == json{{"cmd", "reset"}});
+    CHECK(build_request({"controller", "smc-ndob"}) == json{{"cmd", "controller"}, {"name", "smc-ndob"}});
+    // Only the first '=' splits: a value may itself contain '='.
+    CHECK(build_request({"gains", "set", "lambda=12", "eta=15", "switching=sat=x"}) ==
+          json{{"cmd", "gains_set"}, {"values", {{"lambda", "12"}, {"eta", "15"}, {"switching", "sat=x"}}}});
+    CHECK(build_request({"gains", "load", "g.yaml"}) == json{{"cmd", "gains_load"}, {"file", "g.yaml"}});
+    CHECK(build_request({"record", "start", "/tmp/r.rec"}) == json{{"cmd", "record_start"}, {"file", "/tmp/r.rec"}});
+    CHECK(build_request({"record", "stop"}) == json{{"cmd", "record_stop"}});
+    CHECK(encode_request(build_request({"arm"})) == "{\"cmd\":\"arm\"}\n");
+}
+
+TEST_CASE("suspctl's bad words are usage errors", "[socket][protocol]") {
+    const std::string list =
+        "status, arm, disarm, reset, controller NAME, gains set KEY=VALUE..., gains load FILE, record start FILE, "
+        "record stop";
+    CHECK(usage_error({}) == "no command given (expected " + list + ")");
+    CHECK(usage_error({"fly"}) == "unknown command \"fly\" (expected " + list + ")");
+    CHECK(usage_error({"arm", "now"}) == "\"arm\" takes no arguments");
+    CHECK(usage_error({"controller"}) == "\"controller\" needs exactly one NAME (passive, smc, smc-ndob)");
+    CHECK(usage_error({"controller", "smc", "passive"}) == "\"controller\" needs exactly one NAME (passive, smc, smc-ndob)");
+    CHECK(usage_error({"gains"}) == "\"gains\" needs \"set KEY=VALUE...\" or \"load FILE\"");
+    CHECK(usage_error({"gains", "set"}) == "\"gains set\" needs at least one KEY=VALUE");
+    CHECK(usage_error({"gains", "set", "lambda"}) == "\"gains set\": \"lambda\" is not KEY=VALUE");
+    CHECK(usage_error({"gains", "set", "=12"}) == "\"gains set\": \"=12\" is not KEY=VALUE");
+    CHECK(usage_error({"gains", "set", "lambda="}) == "\"gains set\": \"lambda=\" has no value");
+    CHECK(usage_error({"gains", "set", "eta=1", "eta=2"}) == "\"gains set\": key \"eta\" given twice");
+    CHECK(usage_error({"gains", "load"}) == "\"gains load\" needs exactly one FILE");
+    CHECK(usage_error({"gains", "load", "a", "b"}) == "\"gains load\" needs exactly one FILE");
+    CHECK(usage_error({"record"}) == "\"record\" needs \"start FILE\" or \"stop\"");
+    CHECK(usage_error({"record", "start"}) == "\"record start\" needs exactly one FILE");
+    CHECK(usage_error({"record", "stop", "now"}) == "\"record stop\" takes no arguments");
+}
+
+TEST_CASE("every request suspctl builds is one the server accepts", "[socket][protocol]") {
+    FakeLoop loop;
+    const std::vector<std::vector<std::string>> all = {
+        {"status"}, {"arm"}, {"disarm"}, {"reset"}, {"controller", "passive"}, {"gains", "set", "lambda=12", "eta=15"},
+        {"gains", "load", "/g.yaml"}, {"record", "start", "/r.rec"}, {"record", "stop"}};
+    for (const auto& words : all) {
+        std::string line = encode_request(build_request(words));
+        REQUIRE(line.back() == '\n');
+        line.pop_back();
+        CHECK(dispatch(loop, line).ok);
+    }
+    CHECK(loop.calls() == Calls{"status", "arm", "disarm", "reset", "controller passive", "gains_set eta=15 lambda=12",
+                                "gains_load /g.yaml", "record_start /r.rec", "record_stop"});
+}

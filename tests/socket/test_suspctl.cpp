@@ -1,0 +1,158 @@
+// suspctl, run as a subprocess (the built binary, SUSPCTL_PATH) against a real ControlSocket
+// serving a FakeLoop: what it prints, where, and its exit code.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "fake_loop.hpp"
+#include "socket_helpers.hpp"
+#include "suspd/daemon/control_socket.hpp"
+
+extern char** environ;
+
+using nlohmann::json;
+using suspd::daemon::ControlSocket;
+using suspd::daemon::Reply;
+using suspd::test::FakeLoop;
+using suspd::test::TempDir;
+using Calls = std::vector<std::string>;
+
+namespace {
+
+struct Run {
+    int code = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// Runs suspctl with `args`; its environment is ours without SUSPD_SOCKET, plus `env`.
+Run suspctl(const TempDir& dir, const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
+    std::vector<std::string> argv_s = {SUSPCTL_PATH};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    std::vector<std::string> env_s;
+    for (char** e = environ; *e != nullptr; ++e)
+        if (std::string(*e).rfind("SUSPD_SOCKET=", 0) != 0) env_s.emplace_back(*e);
+    env_s.insert(env_s.end(), env.begin(), env.end());
+    std::vector<char*> envp;
+    for (auto& e : env_s) envp.push_back(e.data());
+    envp.push_back(nullptr);
+
+    const std::string out = dir / "stdout", err = dir / "stderr";
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
+    posix_spawn_file_actions_destroy(&fa);
+    REQUIRE(rc == 0);
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    REQUIRE(WIFEXITED(status));
+    return Run{WEXITSTATUS(status), slurp(out), slurp(err)};
+}
+
+}  // namespace
+
+TEST_CASE("suspctl prints the reply's data and exits 0", "[socket][suspctl]") {
+    TempDir dir;
+    FakeLoop loop;
+    ControlSocket server(dir / "control.sock", loop);
+    server.start();
+    SECTION("status: the status object as pretty JSON (2-space indent)") {
+        const Run r = suspctl(dir, {"--socket", server.path(), "status"});
+        CHECK(r.code == 0);
+        CHECK(r.out == FakeLoop::status_data().dump(2) + "\n");
+        CHECK(r.err.empty());
+        CHECK(loop.calls() == Calls{"status"});
+    }
+    SECTION("gains set: the keys reach the loop; the applied tick is printed") {
+        loop.answer("gains_set", Reply{true, "", json{{"tick", 4242}}});
+        const Run r = suspctl(dir, {"--socket", server.path(), "gains", "set", "lambda=12", "eta=15"});
+        CHECK(r.code == 0);
+        CHECK(r.out == "{\n  \"tick\": 4242\n}\n");
+        CHECK(loop.calls() == Calls{"gains_set eta=15 lambda=12"});
+    }
+    SECTION("a reply without data prints ok") {
+        CHECK(suspctl(dir, {"--socket", server.path(), "arm"}).out == "ok\n");
+        CHECK(suspctl(dir, {"--socket", server.path(), "controller", "smc"}).code == 0);
+        CHECK(suspctl(dir, {"--socket", server.path(), "gains", "load", "/g.yaml"}).code == 0);
+        CHECK(suspctl(dir, {"--socket", server.path(), "record", "start", "run1.rec"}).code == 0);
+        CHECK(suspctl(dir, {"--socket", server.path(), "record", "stop"}).code == 0);
+        CHECK(loop.calls() ==
+              Calls{"arm", "controller smc", "gains_load /g.yaml", "record_start run1.rec", "record_stop"});
+    }
+    SECTION("SUSPD_SOCKET names the socket when --socket is not given") {
+        const Run r = suspctl(dir, {"disarm"}, {"SUSPD_SOCKET=" + server.path()});
+        CHECK(r.code == 0);
+        CHECK(loop.calls() == Calls{"disarm"});
+    }
+}
+
+TEST_CASE("suspctl exits 1 on a refused request, with the reason on stderr", "[socket][suspctl]") {
+    TempDir dir;
+    FakeLoop loop;
+    ControlSocket server(dir / "control.sock", loop);
+    server.start();
+    loop.answer("arm", Reply{false, "fault latched (over-pressure); reset first", nullptr});
+    const Run r = suspctl(dir, {"--socket", server.path(), "arm"});
+    CHECK(r.code == 1);
+    CHECK(r.out.empty());
+    CHECK(r.err == "suspctl: arm refused: fault latched (over-pressure); reset first\n");
+
+    loop.throw_on("gains_set", "gains.lambda: 0 is out of range [0.1, 1000]");
+    const Run g = suspctl(dir, {"--socket", server.path(), "gains", "set", "lambda=0"});
+    CHECK(g.code == 1);
+    CHECK(g.err == "suspctl: gains_set refused: gains.lambda: 0 is out of range [0.1, 1000]\n");
+}
+
+TEST_CASE("suspctl exits 2 on usage errors and when it cannot reach the daemon", "[socket][suspctl]") {
+    TempDir dir;
+    SECTION("no daemon: the message names the path") {
+        const Run r = suspctl(dir, {"--socket", dir / "none.sock", "status"});
+        CHECK(r.code == 2);
+        CHECK(r.err == "suspctl: cannot connect to " + dir / "none.sock" +
+                           ": No such file or directory (suspd may not be running)\n");
+    }
+    SECTION("usage errors are caught before connecting") {
+        CHECK(suspctl(dir, {"--socket", dir / "none.sock"}).code == 2);                        // no command
+        CHECK(suspctl(dir, {"--socket", dir / "none.sock", "fly"}).code == 2);                 // unknown command
+        CHECK(suspctl(dir, {"--socket", dir / "none.sock", "controller"}).code == 2);          // NAME missing
+        CHECK(suspctl(dir, {"--socket", dir / "none.sock", "gains", "frob"}).code == 2);       // bad subcommand
+        const Run r = suspctl(dir, {"--socket", dir / "none.sock", "gains", "set", "lambda"});
+        CHECK(r.code == 2);
+        CHECK(r.err == "suspctl: \"gains set\": \"lambda\" is not KEY=VALUE\n");
+    }
+    SECTION("a daemon that never answers: a timeout, not a hang") {
+        // A listener that never accepts: connect() completes into the backlog, the reply never comes.
+        const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+        sockaddr_un addr{};
+        addr.sun_family = AF_UNIX;
+        (dir / "mute.sock").copy(addr.sun_path, sizeof(addr.sun_path) - 1);
+        REQUIRE(::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) == 0);
+        REQUIRE(::listen(fd, 4) == 0);
+        const Run r = suspctl(dir, {"--socket", dir / "mute.sock", "--timeout", "100", "status"});
+        ::close(fd);
+        CHECK(r.code == 2);
+        CHECK(r.err == "suspctl: no reply from " + dir / "mute.sock" + " within 100 ms (suspd may be busy or stuck)\n");
+    }
+    SECTION("--help is not an error") {
+        const Run r = suspctl(dir, {"--help"});
+        CHECK(r.code == 0);
+        CHECK(r.out.find("gains") != std::string::npos);
+    }
+}

@@ -1,0 +1,53 @@
+# tests/vm/: real Linux Comedi (the comedi_test driver) under a PREEMPT_RT kernel in qemu.
+# The scripts (fetch_kernel.sh, make_initramfs.sh, init.sh, run_vm.sh, vm_test.sh) are reusable:
+# suspd_vm_test() below takes the guest command line and the files to include.
+option(SUSPD_VM_TESTS "Register the VM tests (qemu + Debian's PREEMPT_RT kernel + comedi_test)" ON)
+option(SUSPD_VM_BENCH_EMULATOR "Build the bench emulator (needs suspd_sim and suspd_control)" ON)
+include(${CMAKE_CURRENT_SOURCE_DIR}/suspd_vm.cmake)
+
+# Smoke test of the kernel's comedi_test loopback through comedilib (no suspd code).
+add_executable(comedi_loopback_check comedi_loopback_check.cpp)
+target_link_libraries(comedi_loopback_check PRIVATE PkgConfig::COMEDI)
+
+if(SUSPD_VM_TESTS)
+  # About 10 s under TCG once the kernel is cached, about 20 s with the ~70 MB download.
+  suspd_vm_test(NAME vm_comedi_loopback TIMEOUT 180
+    GUEST_COMMAND "comedi_loopback_check --fresh"
+    FILES $<TARGET_FILE:comedi_loopback_check>)
+endif()
+
+# The bench emulator for the closed-loop VM test. It needs the sim plant and roads and the
+# control metrics, which teammates may still be writing: build it only once their
+# implementations exist, so the smoke test never depends on them.
+function(suspd_vm_room_defines out room regex)
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${room}/src/*.cpp)
+  set(found FALSE)
+  foreach(f IN LISTS srcs)
+    file(STRINGS ${f} hit REGEX "${regex}" LIMIT_COUNT 1)
+    if(hit)
+      set(found TRUE)
+      break()
+    endif()
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+
+if(SUSPD_VM_BENCH_EMULATOR AND TARGET suspd_sim AND TARGET suspd_control)
+  suspd_vm_room_defines(have_plant sim "Plant::step")
+  suspd_vm_room_defines(have_road sim "make_bump_road")
+  suspd_vm_room_defines(have_metrics control "MetricsAccumulator::add")
+  if(have_plant AND have_road AND have_metrics)
+    add_executable(bench_emulator bench_emulator.cpp bench_io.cpp)
+    target_link_libraries(bench_emulator PRIVATE suspd_sim suspd_control PkgConfig::COMEDI
+      CLI11::CLI11 nlohmann_json::nlohmann_json)
+    if(SUSPD_VM_TESTS)
+      # The emulator alone, valve held at u0 = 5 V (passive), 3 s of the sine road at 500 Hz;
+      # emulator_passive_sine.sh runs it in the guest and holds the expected values.
+      suspd_vm_test(NAME vm_bench_emulator TIMEOUT 180
+        GUEST_COMMAND "emulator_passive_sine.sh"
+        FILES $<TARGET_FILE:bench_emulator> ${CMAKE_CURRENT_SOURCE_DIR}/emulator_passive_sine.sh)
+    endif()
+  else()
+    message(STATUS "tests/vm: bench_emulator skipped (sim Plant/roads or control metrics not implemented yet)")
+  endif()
+endif()

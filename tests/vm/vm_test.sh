@@ -1,0 +1,39 @@
+#!/bin/sh
+# vm_test.sh -C CACHE_DIR -w WORK_DIR -n NAME -c GUEST_COMMAND [-t TIMEOUT_S] [-k MODULE]... [FILE|SRC=DEST]...
+#
+# One VM test end to end: fetch_kernel.sh (once per cache) -> make_initramfs.sh (init.sh, the
+# comedi modules, the FILEs, GUEST_COMMAND) -> run_vm.sh. Leaves WORK_DIR/NAME.cpio.gz and the
+# serial log WORK_DIR/NAME.log, and exits with the guest command's status.
+# FILE and SRC=DEST are as in make_initramfs.sh: FILE lands in /opt/suspd/, on the guest's PATH.
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib.sh"
+
+usage() {
+    echo "usage: $0 -C CACHE_DIR -w WORK_DIR -n NAME -c GUEST_COMMAND [-t TIMEOUT_S] [-k MODULE]... [FILE|SRC=DEST]..." >&2
+    exit 2
+}
+cache="" work="" name="" cmd="" timeout_s=240 kflags=""
+while getopts C:w:n:c:t:k:h opt; do
+    case $opt in
+        C) cache=$OPTARG ;;
+        w) work=$OPTARG ;;
+        n) name=$OPTARG ;;
+        c) cmd=$OPTARG ;;
+        t) timeout_s=$OPTARG ;;
+        k) kflags="$kflags -k $OPTARG" ;;
+        *) usage ;;
+    esac
+done
+shift $((OPTIND - 1))
+[ -n "$cache" ] && [ -n "$work" ] && [ -n "$name" ] && [ -n "$cmd" ] || usage
+
+kinfo=$("$here/fetch_kernel.sh" "$cache")
+vmlinuz=$(printf '%s\n' "$kinfo" | sed -n 's/^VMLINUZ=//p')
+modules=$(printf '%s\n' "$kinfo" | sed -n 's/^MODULES=//p')
+[ -f "$vmlinuz" ] && [ -d "$modules" ] || vm_die "fetch_kernel.sh gave no kernel: $kinfo"
+
+mkdir -p "$work"
+# shellcheck disable=SC2086  # $kflags holds "-k NAME" pairs without spaces in the names
+"$here/make_initramfs.sh" -m "$modules" $kflags -c "$cmd" "$work/$name.cpio.gz" "$here/init.sh" "$@"
+exec "$here/run_vm.sh" -k "$vmlinuz" -i "$work/$name.cpio.gz" -l "$work/$name.log" -t "$timeout_s"
