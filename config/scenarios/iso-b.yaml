@@ -7,6 +7,7 @@ road:
   class: B
   speed: 5.0            # m/s
   seed: 7
+  n_max: 1.0            # cycles/m: 5 Hz at 5 m/s, within the road servo's bandwidth
 plant:
   cs: 150.0             # N s/m: a little friction, as a real bench has
 sensors:

@@ -69,6 +69,12 @@ Scenario load_scenario(const std::string& name_or_file, const ScenarioOptions& o
         root["gains"] = detail::load_file(opt.gains_file);
         gains_src = opt.gains_file;
     }
+    if (!opt.road_csv.empty()) {
+        YAML::Node road(YAML::NodeType::Map);
+        road["type"] = "csv";
+        road["file"] = opt.road_csv;
+        root["road"] = road;
+    }
     detail::apply_overrides(root, opt.sets);
 
     Reader top(root, sc.file, "");

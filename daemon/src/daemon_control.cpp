@@ -181,13 +181,11 @@ Reply DaemonControl::record_start(const std::string& file) {
     std::string path = file;
     if (!path.empty() && path[0] != '/') path = cfg_.recording.dir + "/" + path;
     if (!rec_.start(path, header_)) return {false, "cannot record to " + path + ": " + rec_.last_error(), nullptr};
-    event(loop_.ticks(), EventKind::RecordStart, path);
     return {true, "", {{"file", path}, {"tick", loop_.ticks()}}};
 }
 
 Reply DaemonControl::record_stop() {
     if (!rec_.recording()) return {false, "not recording", nullptr};
-    event(loop_.ticks(), EventKind::RecordStop, rec_.path());
     const RecordingSummary s = rec_.stop();
     Reply r;
     r.ok = s.ok;

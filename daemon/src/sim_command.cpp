@@ -92,16 +92,8 @@ int run_sim_command(const SimArgs& a) {
         for (const auto& s : a.sets) opt.sets.push_back(config::parse_override(s));
         if (a.rate_hz != 0.0) opt.sets.push_back({"control.rate", std::to_string(a.rate_hz)});
         if (!a.controllers.empty()) opt.sets.push_back({"control.controllers", a.controllers});
-        if (!a.road_csv.empty()) {
-            opt.sets.push_back({"road.type", "csv"});
-            opt.sets.push_back({"road.file", a.road_csv});
-        }
+        opt.road_csv = a.road_csv;
         sc = config::load_scenario(a.scenario, opt);
-        if (!a.road_csv.empty()) {
-            // Drop the scenario road's own keys that a csv road doesn't take.
-            sc.road.type = "csv";
-            sc.road.csv = a.road_csv;
-        }
         config::make_road(sc.road);  // a malformed CSV fails here, before any run
     } catch (const config::ConfigError& e) {
         std::fprintf(stderr, "suspd sim: %s\n", e.what());

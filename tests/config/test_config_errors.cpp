@@ -79,7 +79,7 @@ TEST_CASE("an unknown scenario lists the known ones") {
                         Catch::Contains("paper-sin"));
 }
 
-TEST_CASE("--set overrides are validated like the file, and say so") {
+TEST_CASE("command-line overrides are validated like the file, and say so") {
     ScenarioOptions o;
     o.sets = {{"gains.eta", "0"}};
     CHECK(error_of([&] { load_scenario("paper-bump", o); }) ==

@@ -29,7 +29,7 @@ TEST_CASE("paper-bump restates Section 4.1 and MODEL.md §3") {
     CHECK(sc.controllers.size() == 3);
 }
 
-TEST_CASE("--set and a gains file apply in order: scenario, gains file, --set") {
+TEST_CASE("overrides apply in order: scenario, then gains file, then --set") {
     config::ScenarioOptions o;
     o.gains_file = std::string(SUSPD_SOURCE_DIR) + "/config/gains/paper-literal.yaml";
     o.sets = {{"gains.eta", "15"}, {"control.rate", "100"}};

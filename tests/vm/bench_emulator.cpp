@@ -8,6 +8,10 @@
 // JSON line on stdout and exits 0, or 1 on an I/O error, a refused plant step or a loopback
 // mismatch. Example:
 //   bench_emulator --rate 1000 --duration 15 --scenario paper-bump --valve-ch 4 --m-per-volt 0.01
+// comedi_test's AO channels power up at mid-scale, 0 V: a valve at 0 V is u0 - 5 V, a hard
+// pull down. Start the controller first, or pass --valve-init 5 so the bench starts at u0.
+// Plant time advances one period per period whatever the wall clock does (under TCG the guest
+// may run slower than real time): plant_time_s / wall_s in the JSON is the real-time factor.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <sched.h>
@@ -101,6 +105,7 @@ struct RunStats {
     long late_periods = 0;      // the work of a period ended after its deadline
     double max_late_us = 0.0;
     long io_errors = 0;
+    double wall_s = 0.0;        // s, monotonic time the loop took (plant time / wall_s: real-time factor)
     const char* refused = nullptr;  // what the plant refused, if a step failed
     double valve_min = INFINITY, valve_max = -INFINITY, valve_sum = 0.0;
 };
@@ -133,7 +138,17 @@ void run(const Options& o, BenchIo& io, suspd::sim::Plant& plant, const suspd::s
 
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
-    long long next = ns_of(now);
+    const long long start = ns_of(now);
+    long long next = start;
+    struct WallClock {  // records the loop's duration on every way out
+        RunStats& st;
+        long long start;
+        ~WallClock() {
+            timespec end{};
+            clock_gettime(CLOCK_MONOTONIC, &end);
+            st.wall_s = static_cast<double>(ns_of(end) - start) * 1.0e-9;
+        }
+    } wall{st, start};
     for (long k = 0; k < n && g_stop == 0; ++k) {
         double u = 0.0;
         if (!io.read_valve(u)) {
@@ -231,6 +246,7 @@ int main(int argc, char** argv) {
         j["duration_s"] = o.duration;
         j["periods"] = st.periods;
         j["plant_time_s"] = plant.time();
+        j["wall_s"] = st.wall_s;
         j["late_periods"] = st.late_periods;
         j["max_late_us"] = st.max_late_us;
         j["stopped_by_signal"] = g_stop != 0;

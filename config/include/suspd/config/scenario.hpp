@@ -49,6 +49,7 @@ std::vector<std::string> scenario_names();
 
 struct ScenarioOptions {
     std::string gains_file;            // replaces the scenario's gains (same schema as the daemon's)
+    std::string road_csv;              // replaces the scenario's road by a t,zr file
     std::vector<Override> sets;        // --set key=value, applied last
 };
 // Throws ConfigError with file:line:col, key and allowed range.

@@ -23,7 +23,9 @@ struct BumpRoadParams { double scale = 0.2; bool rough = true; };
 // A_i^2/2 = integral of Gd over bin i, Gd(n) = Gd(n0) (n/n0)^-2, n0 = 0.1 cycles/m,
 // Gd(n0) = 16e-6 * 4^(class - 'A') m^3 (the geometric means of ISO 8608's classes), and the
 // phases phi_i uniform in [0, 2 pi) from Rng(seed). The variance is therefore exactly
-// Gd(n0) n0^2 (1/n_min - 1/n_max), and each class up doubles every value.
+// Gd(n0) n0^2 (1/n_min - 1/n_max), and each class up doubles every value. One zr() costs
+// `components` fast_sin calls (~1.5 us for 200); past ~1.5 h at 10 m/s the phases leave
+// fast_sin's range and std::sin takes over (slower, same values to 1 ulp).
 struct Iso8608RoadParams {
     char road_class = 'A';
     double speed = 10.0;        // m/s

@@ -28,8 +28,9 @@ struct SensorParams {
 SensorParams sensor_level(SensorLevel level) noexcept;
 bool parse_sensor_level(const char* s, SensorLevel& out) noexcept;  // "ideal" | "bench" | "stress"
 
-// Small, fast, seedable generator (xoshiro256**) with a Gaussian (Box-Muller):
-// bit-identical across compilers and standard libraries.
+// Small, fast, seedable generator (xoshiro256** seeded through splitmix64) with a Gaussian
+// (Box-Muller): next() and uniform() are bit-identical across compilers and standard
+// libraries; gaussian() goes through libm's log, sin and cos.
 class Rng {
 public:
     explicit Rng(std::uint64_t seed) noexcept;
@@ -83,7 +84,7 @@ private:
 
 // An n-bit converter over [vmin, vmax] (the NI 6229: 16 bits, +-10 V). Codes saturate.
 // bits is clamped to [1, 32]; code(v) = round((v - vmin)/(vmax - vmin) maxdata), clamped to
-// [0, maxdata], a non-finite input giving code 0; volts(c) = vmin + c (vmax - vmin)/maxdata.
+// [0, maxdata] (NaN gives code 0); volts(c) = vmin + c (vmax - vmin)/maxdata.
 // \note code() and volts() are real-time safe.
 class Converter {
 public:

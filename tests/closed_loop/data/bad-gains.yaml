@@ -1,0 +1,3 @@
+# eta must be > 0
+lambda: 10
+eta: 0
