@@ -72,6 +72,8 @@ void RtLoop::thread_main() {
     std::int64_t next_snapshot = 0;
     bool announced_zero = false;
     while (!stop_.load(std::memory_order_acquire)) {
+        // The last tick of a timed run is the disarmed one below: it writes the safe voltage.
+        if (opt_.duration_ticks != 0 && tick_no_ + 1 >= opt_.duration_ticks) break;
         const TickTiming tt = timer_.wait_next();
         const std::int64_t woke = clock_.now_ns();
 
@@ -100,13 +102,19 @@ void RtLoop::thread_main() {
             snapshots_.try_push(s);  // a full queue only means nobody is reading status
             next_snapshot = done + kSnapshotEveryNs;
         }
-        if (opt_.duration_ticks != 0 && tick_no_ >= opt_.duration_ticks) {
-            finished_.store(true, std::memory_order_release);
-            break;
-        }
     }
-    // Every way out of the loop leaves the valve at its safe voltage.
+    // Every way out of the loop leaves the valve at its safe voltage. One last tick,
+    // disarmed, writes it through the normal path, so the recording ends on it.
+    {
+        const TickTiming tt = timer_.wait_next();
+        tick_.disarm();
+        TickRecord rec = tick_.run(tick_no_, tt.deadline_ns, 0);
+        if (recorder_ != nullptr) recorder_->push(rec);
+        ++tick_no_;
+        ticks_.store(tick_no_, std::memory_order_release);
+    }
     daq_.safe();
+    if (opt_.duration_ticks != 0 && tick_no_ >= opt_.duration_ticks) finished_.store(true, std::memory_order_release);
     running_.store(false, std::memory_order_release);
 }
 
