@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
     CLI::App app{"suspctl: query and command the running suspd over its control socket"};
     std::string socket_path = "/run/suspd/control.sock";
     int timeout_ms = 2000;
-    app.add_option("--socket", socket_path, "Control socket of the daemon (env SUSPD_SOCKET)")
+    app.add_option("--socket", socket_path, "Control socket of the daemon")
         ->envname("SUSPD_SOCKET")
         ->capture_default_str();
     app.add_option("--timeout", timeout_ms, "Milliseconds to wait for the connection and for the reply")
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
             words = {"gains", "set"};
             words.insert(words.end(), pairs.begin(), pairs.end());
         })
-        ->add_option("pairs", pairs, "KEY=VALUE pairs with the gains file's keys")
+        ->add_option("KEY=VALUE", pairs, "KEY=VALUE pairs with the gains file's keys")
         ->required();
     std::string gains_file;
     gains->add_subcommand("load", "Load a gains file (YAML), validated like the config")

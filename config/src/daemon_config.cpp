@@ -105,7 +105,16 @@ DaemonConfig load_daemon_config(const std::string& path, const std::vector<Overr
     c.channels.calibration_file = daq.string("calibration_file", c.channels.calibration_file);
     daq.finish();
 
-    // Safe voltage defaults to the bias: the spring keeps its equilibrium pressure (passive).
+    // Defaults are the bench's wiring (COMEDI.md: NI's usual counter pins; the road
+    // encoder as a voltage on AI 0, the accelerometer at 1 V/g on AI 1). The safe voltage
+    // defaults to the bias: the spring keeps its equilibrium pressure (passive).
+    c.channels.chassis.kind = drivers::PositionChannel::Kind::Counter;
+    c.channels.chassis.counter = {0, 8, 10, -1, 1.0e-5, 1};
+    c.channels.wheel.kind = drivers::PositionChannel::Kind::Counter;
+    c.channels.wheel.counter = {1, 3, 11, -1, 1.0e-5, 1};
+    c.channels.road.kind = drivers::PositionChannel::Kind::Analog;
+    c.channels.road.analog = {0, 0, drivers::Aref::Diff, 0.01, 0.0};
+    c.channels.accel = {1, 0, drivers::Aref::Diff, 9.81, 0.0};
     c.channels.valve.safe_v = c.channels.valve.bias_v;
     Reader ch = top.section("channels");
     read_channels(ch, c.channels);

@@ -1,5 +1,6 @@
 #include "suspd/daemon/daemon_control.hpp"
 
+#include <cstdio>
 #include <sstream>
 #include <thread>
 
@@ -133,7 +134,12 @@ Reply DaemonControl::apply_gains(const control::Gains& g, const std::string& sou
     c.gains = g;
     Reply r = send(c, "gains");
     if (r.ok) {
-        const std::string text = source + ": " + gains_json(g).dump();
+        // Events hold 120 characters: the gains in force, compactly, then what asked for them.
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "lambda=%g eta=%g v1=%g v2=%g %s phi=%g%s <- ", g.lambda, g.eta, g.v1, g.v2,
+                      g.switching == control::SwitchingKind::Sign ? "sign" : "sat", g.phi,
+                      g.adaptive.enabled ? " adaptive" : "");
+        const std::string text = buf + source;
         event(r.data["tick"].get<std::uint64_t>(), EventKind::GainChange, text);
         r.data["gains"] = gains_json(g);
     }

@@ -1,15 +1,17 @@
 // The simulated bench behind a comedi_test device, for the closed-loop VM test: the truth
 // plant (sim::Plant, MODEL.md §2) runs in real time, driven by the valve voltage the controller
 // writes to AO valve_ch (read back through the AI loopback of that channel), and its "sensor"
-// signals go out on AO 0-3, which the controller reads on AI 0-3:
+// signals go out on AO channels, which the controller reads back on the same AI channels:
 //   AO 0 chassis zs, AO 1 wheel zu, AO 2 road zr   (m -> V: 1 / --m-per-volt)
-//   AO 3 chassis acceleration zs''                 (--accel-v-per-g, 1 V/g)
-// At the end it prints its truth metrics (control::MetricsAccumulator, MODEL.md §6) as one
-// JSON line on stdout and exits 0, or 1 on an I/O error, a refused plant step or a loopback
-// mismatch. Example:
+//   AO --accel-ch (3) chassis acceleration zs''    (--accel-v-per-g, 1 V/g)
+// At the end it prints its truth metrics (control::MetricsAccumulator, MODEL.md §6, fed at
+// every RK4 step as `suspd sim` feeds them) as one JSON line on stdout and exits 0, or 1 on an
+// I/O error, a refused plant step or a loopback mismatch. Example:
 //   bench_emulator --rate 1000 --duration 15 --scenario paper-bump --valve-ch 4 --m-per-volt 0.01
 // comedi_test's AO channels power up at mid-scale, 0 V: a valve at 0 V is u0 - 5 V, a hard
 // pull down. Start the controller first, or pass --valve-init 5 so the bench starts at u0.
+// --duration 0 only publishes the bench at rest (sensors at zero, --valve-init if given) and
+// exits; --read-valve only reads the valve channel's loopback code, prints it and exits.
 // Plant time advances one period per period whatever the wall clock does (under TCG the guest
 // may run slower than real time): plant_time_s / wall_s in the JSON is the real-time factor.
 #include <CLI/CLI.hpp>
@@ -48,6 +50,8 @@ struct Options {
     double duration = 15.0;      // s
     std::string scenario = "paper-bump";
     unsigned valve_ch = 4;
+    unsigned accel_ch = 3;       // AO channel of the acceleration signal
+    bool read_valve = false;     // only read the valve channel back
     double m_per_volt = 0.01;    // m/V of the three position signals
     double accel_v_per_g = 1.0;  // V/g of the acceleration signal (sensors "none")
     std::string sensors = "none";  // none | ideal | bench | stress (sim::sensor_level)
@@ -124,17 +128,33 @@ void setup_realtime(int priority) {
     }
 }
 
+// The period (whole nanoseconds, as the sleeps use it) and its RK4 substeps.
+struct Timing {
+    long long period_ns;
+    int substeps;
+    double h;  // s, RK4 step
+    long n;    // periods to run
+};
+Timing timing_of(const Options& o) {
+    Timing t{};
+    t.period_ns = std::llround(1.0e9 / o.rate);
+    const double period = static_cast<double>(t.period_ns) * 1.0e-9;
+    t.substeps = std::max(1, static_cast<int>(std::lround(o.plant_hz * period)));
+    t.h = period / t.substeps;
+    t.n = std::lround(o.duration / period);
+    return t;
+}
+
 // \note Real-time: the loop allocates nothing; every object is built before it starts.
 // Plant time advances by exactly one period per iteration whatever the wall clock does, so a
 // late period delays the plant rather than making it jump; late periods are counted.
-void run(const Options& o, BenchIo& io, suspd::sim::Plant& plant, const suspd::sim::Road& road,
+void run(const Timing& tm, BenchIo& io, suspd::sim::Plant& plant, const suspd::sim::Road& road,
          SensorChain& sensors, suspd::control::MetricsAccumulator& metrics, RunStats& st) {
-    const long long period_ns = std::llround(1.0e9 / o.rate);
-    const double period = static_cast<double>(period_ns) * 1.0e-9;
-    const int substeps = std::max(1, static_cast<int>(std::lround(o.plant_hz * period)));
-    const double h = period / substeps;
-    const long n = std::lround(o.duration / period);
+    const long long period_ns = tm.period_ns;
     const auto& p = plant.params();
+    // The valve counts as saturated within half a code of a rail: 0 V reads back as the code
+    // nearest to it, 0.15 mV above on +-10 V / 16 bit.
+    const double half_lsb = 0.5 * (io.range().max - io.range().min) / static_cast<double>(io.maxdata());
 
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
@@ -149,33 +169,35 @@ void run(const Options& o, BenchIo& io, suspd::sim::Plant& plant, const suspd::s
             st.wall_s = static_cast<double>(ns_of(end) - start) * 1.0e-9;
         }
     } wall{st, start};
-    for (long k = 0; k < n && g_stop == 0; ++k) {
+    for (long k = 0; k < tm.n && g_stop == 0; ++k) {
         double u = 0.0;
         if (!io.read_valve(u)) {
             ++st.io_errors;
             return;
         }
-        for (int i = 0; i < substeps; ++i) {
-            if (!plant.step(u, h, road)) {
+        const bool saturated = u <= p.u_min + half_lsb || u >= p.u_max - half_lsb;
+        for (int i = 0; i < tm.substeps; ++i) {
+            if (!plant.step(u, tm.h, road)) {
                 st.refused = plant.nonfinite_state();
                 return;
             }
+            // The truth at every RK4 step, as suspd sim's metrics see it.
+            const auto& s = plant.state();
+            const auto& out = plant.outputs();
+            suspd::control::MetricsSample m;
+            m.acc = out.acc;
+            m.x1 = s.x1;
+            m.deflection = s.x1 - s.x3;  // Eq. (A.1)
+            m.tire_force = out.Ft;       // Eq. (A.2)
+            m.static_load = out.static_load;
+            m.saturated = saturated;
+            m.liftoff = out.liftoff;
+            metrics.add(m);
         }
-        const auto& s = plant.state();
-        const auto& out = plant.outputs();
-        if (!io.write_sensors(sensors.volts(s, out))) {
+        if (!io.write_sensors(sensors.volts(plant.state(), plant.outputs()))) {
             ++st.io_errors;
             return;
         }
-        suspd::control::MetricsSample m;
-        m.acc = out.acc;
-        m.x1 = s.x1;
-        m.deflection = s.x1 - s.x3;  // Eq. (A.1)
-        m.tire_force = out.Ft;       // Eq. (A.2)
-        m.static_load = out.static_load;
-        m.saturated = u <= p.u_min || u >= p.u_max;
-        m.liftoff = out.liftoff;
-        metrics.add(m);
         st.valve_min = std::min(st.valve_min, u);
         st.valve_max = std::max(st.valve_max, u);
         st.valve_sum += u;
@@ -204,7 +226,10 @@ int main(int argc, char** argv) {
     app.add_option("--duration", o.duration, "Run time (s)")->check(CLI::Range(0.0, 86400.0));
     app.add_option("--scenario", o.scenario, "Road: paper-bump (Eq. 48, scale 0.2), paper-sine (Eq. 47), flat");
     app.add_option("--valve-ch", o.valve_ch, "AO channel the controller drives the valve on (read back on AI)")
-        ->check(CLI::Range(4u, 31u));
+        ->check(CLI::Range(0u, 31u));
+    app.add_option("--accel-ch", o.accel_ch, "AO channel of the acceleration signal (chassis, wheel, road: 0-2)")
+        ->check(CLI::Range(3u, 31u));
+    app.add_flag("--read-valve", o.read_valve, "Only read the valve channel's loopback code, print it, exit");
     app.add_option("--m-per-volt", o.m_per_volt, "Scale of the position signals (m/V)")->check(CLI::PositiveNumber);
     app.add_option("--accel-v-per-g", o.accel_v_per_g, "Scale of the acceleration signal (V/g)")
         ->check(CLI::PositiveNumber);
@@ -216,12 +241,28 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     try {
+        const suspd::vmtest::SensorChannels channels{0, 1, 2, o.accel_ch};
+        if (o.read_valve) {
+            // Read-only: what the controller left on the valve channel, as raw code and volts.
+            BenchIo io(o.device, o.valve_ch, channels);
+            lsampl_t code = 0;
+            if (!io.read_valve_code(code)) throw std::runtime_error("reading the valve channel failed");
+            nlohmann::ordered_json j;
+            j["valve_ch"] = o.valve_ch;
+            j["code"] = code;
+            j["volts"] = io.to_volts(code);
+            j["maxdata"] = io.maxdata();
+            j["range"] = {io.range().min, io.range().max};
+            std::printf("%s\n", j.dump().c_str());
+            return 0;
+        }
+        const Timing tm = timing_of(o);
         const auto road = make_road(o.scenario);
         suspd::sim::Plant plant{suspd::sim::PlantParams{}};
         plant.reset();
         SensorChain sensors(o, plant.params().g, o.rate);
-        suspd::control::MetricsAccumulator metrics(o.rate, plant.params().xR);
-        BenchIo io(o.device, o.valve_ch);
+        suspd::control::MetricsAccumulator metrics(1.0 / tm.h, plant.params().xR);
+        BenchIo io(o.device, o.valve_ch, channels);
         if (o.valve_init && !io.write_valve(*o.valve_init)) throw std::runtime_error("writing --valve-init failed");
         // At rest the sensors read zero: publish that before the first period.
         if (!io.write_sensors(sensors.volts(plant.state(), plant.outputs())))
@@ -234,7 +275,7 @@ int main(int argc, char** argv) {
         setup_realtime(o.rt_priority);
 
         RunStats st;
-        run(o, io, plant, *road, sensors, metrics, st);
+        run(tm, io, plant, *road, sensors, metrics, st);
         const bool loopback_ok = io.verify_loopback();
 
         const suspd::control::Metrics m = metrics.result();
@@ -244,6 +285,7 @@ int main(int argc, char** argv) {
         j["sensors"] = o.sensors;
         j["rate_hz"] = o.rate;
         j["duration_s"] = o.duration;
+        j["metrics_rate_hz"] = 1.0 / tm.h;
         j["periods"] = st.periods;
         j["plant_time_s"] = plant.time();
         j["wall_s"] = st.wall_s;

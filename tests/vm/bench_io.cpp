@@ -14,8 +14,18 @@ namespace {
 
 }  // namespace
 
-BenchIo::BenchIo(const std::string& device, unsigned valve_ch) : valve_ch_(valve_ch) {
-    if (valve_ch < kSensorCount) throw std::runtime_error("valve channel must not be one of the sensor channels 0-3");
+BenchIo::BenchIo(const std::string& device, unsigned valve_ch, const SensorChannels& sensor_ch)
+    : valve_ch_(valve_ch), sensor_ch_(sensor_ch) {
+    // Each AO channel has one loopback: a shared channel would overwrite another signal.
+    unsigned top = valve_ch;
+    for (unsigned i = 0; i < kSensorCount; ++i) {
+        top = std::max(top, sensor_ch[i]);
+        if (sensor_ch[i] == valve_ch)
+            throw std::runtime_error("the valve channel " + std::to_string(valve_ch) + " is also a sensor channel");
+        for (unsigned j = 0; j < i; ++j)
+            if (sensor_ch[i] == sensor_ch[j])
+                throw std::runtime_error("sensor channel " + std::to_string(sensor_ch[i]) + " is used twice");
+    }
     dev_ = comedi_open(device.c_str());
     if (dev_ == nullptr) fail("cannot open " + device);
     try {
@@ -28,7 +38,7 @@ BenchIo::BenchIo(const std::string& device, unsigned valve_ch) : valve_ch_(valve
         ai_ = static_cast<unsigned>(ai);
         ao_ = static_cast<unsigned>(ao);
         const int n = std::min(comedi_get_n_channels(dev_, ai_), comedi_get_n_channels(dev_, ao_));
-        if (n <= static_cast<int>(valve_ch)) throw std::runtime_error(device + ": no channel " + std::to_string(valve_ch));
+        if (n <= static_cast<int>(top)) throw std::runtime_error(device + ": no channel " + std::to_string(top));
         maxdata_ = comedi_get_maxdata(dev_, ao_, 0);
         const comedi_range* r = comedi_get_range(dev_, ao_, 0, 0);
         if (r == nullptr || maxdata_ == 0) fail(device + ": no range 0 on AO");
@@ -43,7 +53,7 @@ BenchIo::BenchIo(const std::string& device, unsigned valve_ch) : valve_ch_(valve
     const lsampl_t zero = to_code(0.0);
     for (unsigned ch = 0; ch < kSensorCount; ++ch) {
         codes_[ch] = zero;
-        write_insn_[ch] = comedi_insn{INSN_WRITE, 1, &codes_[ch], ao_, CR_PACK(ch, 0, AREF_GROUND), {}};
+        write_insn_[ch] = comedi_insn{INSN_WRITE, 1, &codes_[ch], ao_, CR_PACK(sensor_ch_[ch], 0, AREF_GROUND), {}};
     }
     read_insn_ = comedi_insn{INSN_READ, 1, &valve_code_, ai_, CR_PACK(valve_ch_, 0, AREF_GROUND), {}};
 }
@@ -63,9 +73,16 @@ lsampl_t BenchIo::to_code(double volts) const noexcept {
 }
 
 bool BenchIo::read_valve(double& volts) noexcept {
+    lsampl_t code = 0;
+    if (!read_valve_code(code)) return false;
+    volts = to_volts(code);
+    return true;
+}
+
+bool BenchIo::read_valve_code(lsampl_t& code) noexcept {
     comedi_insnlist list{1, &read_insn_};
     if (comedi_do_insnlist(dev_, &list) != 1) return false;
-    volts = to_volts(valve_code_);
+    code = valve_code_;
     return true;
 }
 
@@ -88,7 +105,7 @@ bool BenchIo::verify_loopback() noexcept {
     std::array<lsampl_t, kSensorCount> got{};
     std::array<comedi_insn, kSensorCount> insn{};
     for (unsigned ch = 0; ch < kSensorCount; ++ch)
-        insn[ch] = comedi_insn{INSN_READ, 1, &got[ch], ai_, CR_PACK(ch, 0, AREF_GROUND), {}};
+        insn[ch] = comedi_insn{INSN_READ, 1, &got[ch], ai_, CR_PACK(sensor_ch_[ch], 0, AREF_GROUND), {}};
     comedi_insnlist list{kSensorCount, insn.data()};
     return comedi_do_insnlist(dev_, &list) == static_cast<int>(kSensorCount) && got == codes_;
 }

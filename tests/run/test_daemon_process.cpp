@@ -1,0 +1,217 @@
+// The daemon as a process on the simulated bench: SIGTERM, SIGKILL and SIGHUP from
+// outside, the recording and the stats checked afterwards.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "suspd/daemon/recording.hpp"
+
+extern char** environ;
+using namespace suspd;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Daemon {
+    pid_t pid = -1;
+    std::string log;
+
+    static fs::path dir() {
+        const auto d = fs::temp_directory_path() / ("suspd-proc-" + std::to_string(::getpid()));
+        fs::create_directories(d);
+        return d;
+    }
+
+    explicit Daemon(const std::string& name, std::vector<std::string> extra) {
+        log = (dir() / (name + ".log")).string();
+        std::vector<std::string> args = {SUSPD_BIN, "run", "--config", std::string(SUSPD_SOURCE_DIR) + "/config/sim.yaml",
+                                         "--set", "socket.path=" + (dir() / (name + ".sock")).string(),
+                                         "--set", "channels.zero_samples=100"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        posix_spawn_file_actions_t fa;
+        posix_spawn_file_actions_init(&fa);
+        posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        posix_spawn_file_actions_adddup2(&fa, 1, 2);
+        REQUIRE(posix_spawn(&pid, SUSPD_BIN, &fa, nullptr, argv.data(), environ) == 0);
+        posix_spawn_file_actions_destroy(&fa);
+    }
+
+    std::string log_text() const {
+        std::ifstream in(log);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    }
+
+    // Waits for a line matching `re` in the log (the daemon's own words).
+    bool wait_log(const std::string& re, double seconds = 20) const {
+        const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+        const std::regex r(re);
+        while (std::chrono::steady_clock::now() < end) {
+            if (std::regex_search(log_text(), r)) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        return false;
+    }
+
+    int wait_exit() {
+        int st = 0;
+        REQUIRE(::waitpid(pid, &st, 0) == pid);
+        pid = -1;
+        return st;
+    }
+
+    ~Daemon() {
+        if (pid > 0) {
+            ::kill(pid, SIGKILL);
+            ::waitpid(pid, nullptr, 0);
+        }
+    }
+};
+
+struct Read {
+    std::vector<daemon::TickRecord> ticks;
+    std::vector<daemon::EventRecord> events;
+    daemon::ReadStatus status;
+};
+Read read_recording(const std::string& path) {
+    daemon::RecordingReader rd;
+    REQUIRE(rd.open(path));
+    Read out;
+    out.status = rd.for_each([&](const daemon::TickRecord& r) { out.ticks.push_back(r); },
+                             [&](const daemon::EventRecord& e) { out.events.push_back(e); });
+    return out;
+}
+
+nlohmann::json read_json(const std::string& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST_CASE("SIGTERM mid-run: every tick recorded, a clean end, the safe voltage last, exit 0") {
+    const auto rec = (Daemon::dir() / "term.rec").string();
+    const auto stats = (Daemon::dir() / "term.json").string();
+    fs::remove(rec);
+    Daemon d("term", {"--arm", "smc-ndob", "--record", rec, "--stats-json", stats});
+    REQUIRE(d.wait_log("READY"));
+    REQUIRE(d.wait_log("IDLE -> ARMED"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    ::kill(d.pid, SIGTERM);
+    const int st = d.wait_exit();
+    INFO(d.log_text());
+    REQUIRE(WIFEXITED(st));
+    CHECK(WEXITSTATUS(st) == 0);
+
+    const Read r = read_recording(rec);
+    const auto j = read_json(stats);
+    CHECK(r.status.tail == daemon::TailState::Clean);
+    CHECK(j["exit_reason"] == "SIGTERM");
+    // The recording holds every tick the loop ran, in order, none twice.
+    REQUIRE(r.ticks.size() == j["ticks"].get<std::size_t>());
+    for (std::size_t k = 0; k < r.ticks.size(); ++k) REQUIRE(r.ticks[k].tick == k);
+    CHECK(j["drops"].get<std::uint64_t>() == 0);
+    // It was armed and controlling, and its last output is the safe voltage (5 V, one DAC LSB).
+    bool armed = false;
+    for (const auto& t : r.ticks) armed = armed || t.state == daemon::LoopState::Armed;
+    CHECK(armed);
+    CHECK(r.ticks.back().state != daemon::LoopState::Armed);
+    CHECK(r.ticks.back().u_out == Approx(5.0).margin(20.0 / 65535));
+    CHECK(j["final_state"] == "IDLE");
+    CHECK(j["latency_us"]["max"].get<double>() >= j["latency_us"]["p99"].get<double>());
+}
+
+TEST_CASE("a timed run (--duration) stops as SIGTERM would, with exactly rate x duration ticks") {
+    const auto rec = (Daemon::dir() / "dur.rec").string();
+    const auto stats = (Daemon::dir() / "dur.json").string();
+    fs::remove(rec);
+    Daemon d("dur", {"--arm", "passive", "--duration", "1.5", "--record", rec, "--stats-json", stats});
+    const int st = d.wait_exit();
+    INFO(d.log_text());
+    REQUIRE(WIFEXITED(st));
+    CHECK(WEXITSTATUS(st) == 0);
+    const auto j = read_json(stats);
+    CHECK(j["ticks"] == 1500);  // 1.5 s at 1 kHz
+    CHECK(j["exit_reason"] == "duration");
+    const Read r = read_recording(rec);
+    CHECK(r.ticks.size() == 1500);
+    CHECK(r.ticks.back().u_out == Approx(5.0).margin(20.0 / 65535));
+}
+
+TEST_CASE("SIGKILL leaves a recording readable up to its last complete block") {
+    const auto rec = (Daemon::dir() / "kill.rec").string();
+    fs::remove(rec);
+    Daemon d("kill", {"--arm", "smc-ndob", "--record", rec});
+    REQUIRE(d.wait_log("READY"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    ::kill(d.pid, SIGKILL);
+    const int st = d.wait_exit();
+    REQUIRE(WIFSIGNALED(st));
+    const Read r = read_recording(rec);
+    // Whole blocks only (256 ticks each), consecutive from tick 0; a torn tail is reported, not read.
+    REQUIRE(r.ticks.size() >= 256);
+    for (std::size_t k = 0; k < r.ticks.size(); ++k) REQUIRE(r.ticks[k].tick == k);
+    CHECK(r.status.tail != daemon::TailState::Corrupt);
+}
+
+TEST_CASE("SIGHUP reloads the gains at a recorded tick; a bad file is rejected and changes nothing") {
+    const auto gains = (Daemon::dir() / "hup-gains.yaml").string();
+    const auto rec = (Daemon::dir() / "hup.rec").string();
+    fs::remove(rec);
+    std::ofstream(gains) << "lambda: 10\neta: 20\n";
+    Daemon d("hup", {"--arm", "smc-ndob", "--record", rec, "--set", "gains_file=" + gains});
+    REQUIRE(d.wait_log("IDLE -> ARMED"));
+    std::ofstream(gains) << "lambda: 14\neta: 18\n";
+    ::kill(d.pid, SIGHUP);
+    REQUIRE(d.wait_log("SIGHUP: gains reloaded, in force from tick [0-9]+"));
+    std::ofstream(gains) << "lambda: 14\neta: -1\n";
+    ::kill(d.pid, SIGHUP);
+    REQUIRE(d.wait_log("SIGHUP: gains rejected, old gains kept: .*hup-gains.yaml:2:6: eta: -1 is out of range"));
+    ::kill(d.pid, SIGTERM);
+    CHECK(WEXITSTATUS(d.wait_exit()) == 0);
+
+    std::smatch m;
+    const std::string text = d.log_text();
+    REQUIRE(std::regex_search(text, m, std::regex("in force from tick ([0-9]+)")));
+    const std::uint64_t tick = std::stoull(m[1]);
+    const Read r = read_recording(rec);
+    int changes = 0;
+    for (const auto& e : r.events) {
+        if (e.kind != daemon::EventKind::GainChange) continue;
+        ++changes;
+        CHECK(e.tick == tick);
+        CHECK_THAT(std::string(daemon::event_text(e)), Catch::StartsWith("lambda=14 eta=18 "));
+    }
+    CHECK(changes == 1);  // the rejected reload left no trace but its log line
+}
+
+TEST_CASE("a missing card is a clear error, exit 2") {
+    Daemon d("nocard", {"--backend", "comedi", "--set", "daq.device=/dev/comedi-nonexistent"});
+    const int st = d.wait_exit();
+    REQUIRE(WIFEXITED(st));
+    CHECK(WEXITSTATUS(st) == 2);
+    CHECK_THAT(d.log_text(), Catch::Contains("/dev/comedi-nonexistent"));
+}
+
+TEST_CASE("a config mistake is a clear error naming file:line:key, exit 2") {
+    Daemon d("badcfg", {"--set", "loop.rate=5"});
+    const int st = d.wait_exit();
+    REQUIRE(WIFEXITED(st));
+    CHECK(WEXITSTATUS(st) == 2);
+    CHECK_THAT(d.log_text(), Catch::Contains("loop.rate: 5 is out of range; allowed [10, 20000] Hz"));
+}
