@@ -82,6 +82,7 @@ Scenario load_scenario(const std::string& name_or_file, const ScenarioOptions& o
     sc.duration = top.number("duration", sc.duration, Range::above(0), "s");
     Reader road = top.section("road");
     detail::read_road(road, sc.road, fs::path(sc.file).parent_path().string());
+    sc.road.iso.table_duration = sc.duration + 1.0;  // tabulated: the run never pays for 200 sines
     Reader plant = top.section("plant");
     detail::read_plant(plant, sc.plant);
     plant.finish();

@@ -1,4 +1,5 @@
 // ISO 8608 random road as a sum of sinusoids (MODEL.md §3).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -47,15 +48,52 @@ public:
             w_[i] = kTwoPi * centre * p.speed;  // temporal frequency = n * speed
             phase_[i] = kTwoPi * rng.uniform();
         }
+        if (p.table_duration > 0.0) tabulate(p.table_duration);
     }
     double zr(double t) const noexcept override {
+        if (t >= 0.0 && t < t_end_) {
+            // Cubic Hermite between knots k and k+1 with the exact slopes.
+            const double x = t * rate_;
+            const auto k = static_cast<std::size_t>(x);
+            const double u = x - static_cast<double>(k), h = 1.0 / rate_;
+            const double z0 = z_[k], z1 = z_[k + 1], d0 = dz_[k] * h, d1 = dz_[k + 1] * h;
+            const double u2 = u * u, u3 = u2 * u;
+            return (2 * u3 - 3 * u2 + 1) * z0 + (u3 - 2 * u2 + u) * d0 + (-2 * u3 + 3 * u2) * z1 + (u3 - u2) * d1;
+        }
+        return sum(t);
+    }
+
+private:
+    double sum(double t) const noexcept {
         double z = 0.0;
         for (std::size_t i = 0; i < amp_.size(); ++i) z += amp_[i] * fast_sin(w_[i] * t + phase_[i]);
         return z;
     }
+    void tabulate(double duration) {
+        // 64 knots per period of the fastest component: Hermite error ~ (w h)^4 / 384 ~ 6e-7 of it.
+        double w_max = 0.0;
+        for (double w : w_) w_max = std::max(w_max, w);
+        rate_ = std::max(1000.0, 64.0 * w_max / kTwoPi);
+        const auto n = static_cast<std::size_t>(std::ceil(duration * rate_)) + 2;
+        z_.resize(n);
+        dz_.resize(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            const double t = static_cast<double>(k) / rate_;
+            double z = 0.0, dz = 0.0;
+            for (std::size_t i = 0; i < amp_.size(); ++i) {
+                const double a = w_[i] * t + phase_[i];
+                z += amp_[i] * std::sin(a);
+                dz += amp_[i] * w_[i] * std::cos(a);
+            }
+            z_[k] = z;
+            dz_[k] = dz;
+        }
+        t_end_ = static_cast<double>(n - 2) / rate_;
+    }
 
-private:
     std::vector<double> amp_, w_, phase_;
+    std::vector<double> z_, dz_;  // tabulated values and slopes
+    double rate_ = 1.0, t_end_ = 0.0;
 };
 
 }  // namespace

@@ -187,3 +187,22 @@ TEST_CASE("road: repeating road", "[sim][road]") {
     CHECK(r->zr(-1.5) == Approx(0.5).epsilon(1e-15));   // -1.5 mod 2 = 0.5
     CHECK_THROWS_AS(make_repeating_road(make_sine_road({}), 0.0), std::invalid_argument);
 }
+
+TEST_CASE("road: a tabulated ISO 8608 road equals the sum of its sines", "[sim][road]") {
+    // Hermite interpolation on exact values and slopes at 64 knots per fastest period:
+    // error ~ (w h)^4 / 384 of that component's amplitude, far below a micrometre.
+    Iso8608RoadParams p;
+    p.road_class = 'C';
+    p.speed = 10.0;
+    const auto direct = make_iso8608_road(p);
+    p.table_duration = 5.0;
+    const auto table = make_iso8608_road(p);
+    double worst = 0.0;
+    for (int k = 0; k < 50000; ++k) {
+        const double t = 1.0e-4 * k + 3.3e-6;  // between knots
+        worst = std::max(worst, std::fabs(table->zr(t) - direct->zr(t)));
+    }
+    CHECK(worst < 1.0e-7);
+    // beyond the table it falls back to the sum itself
+    CHECK(table->zr(7.25) == direct->zr(7.25));
+}

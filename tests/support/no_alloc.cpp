@@ -66,25 +66,29 @@ void free(void* p) {
 }
 }
 #else
-// Sanitizer builds: count operator new only (malloc belongs to the sanitizer).
-void* operator new(std::size_t n) {
-    count_alloc();
-    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return ::operator new(n); }
-void operator delete(void* p) noexcept {
+// Sanitizer builds: the sanitizer owns malloc, and offers hooks on every allocation
+// it serves (malloc family and operator new alike).
+// Declared here: GCC ships the runtime symbol but not allocator_interface.h.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void on_malloc(const volatile void*, std::size_t) { count_alloc(); }
+void on_free(const volatile void* p) {
     if (p != nullptr) count_free();
-    std::free(p);
 }
-void operator delete[](void* p) noexcept { ::operator delete(p); }
-void operator delete(void* p, std::size_t) noexcept { ::operator delete(p); }
-void operator delete[](void* p, std::size_t) noexcept { ::operator delete(p); }
+const int g_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
+}  // namespace
 #endif
 
 namespace suspd::test {
 
-bool hook_covers_malloc() noexcept { return SUSPD_HOOK_MALLOC != 0; }
+bool hook_covers_malloc() noexcept {
+#if SUSPD_HOOK_MALLOC
+    return true;
+#else
+    return g_installed != 0;
+#endif
+}
 
 NoAllocScope::NoAllocScope() noexcept
     : start_allocs_(g_allocs.load()), start_frees_(g_frees.load()) {

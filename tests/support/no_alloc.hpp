@@ -9,8 +9,8 @@
 //   for (...) tick();
 //   REQUIRE(guard.allocations() == 0);
 //
-// Under ASan/TSan the sanitizer owns malloc; there the counter falls back to
-// operator new only and hook_covers_malloc() is false.
+// Under ASan/TSan the sanitizer owns malloc; there the counter uses the sanitizer's
+// own allocation hooks, which see every allocation just the same.
 #pragma once
 #include <cstddef>
 

@@ -33,6 +33,10 @@ struct Iso8608RoadParams {
     double n_min = 0.011;       // cycles/m
     double n_max = 2.83;        // cycles/m
     int components = 200;       // sum of sinusoids
+    // > 0: tabulate the road over [0, table_duration] s at construction and interpolate
+    // (cubic Hermite on exact values and slopes), so zr() costs a few ns instead of a
+    // sum of `components` sines; beyond the table it falls back to the sum.
+    double table_duration = 0.0;
     bool log_spaced = true;     // false: uniform bins
 };
 
