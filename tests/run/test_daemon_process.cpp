@@ -215,3 +215,68 @@ TEST_CASE("a config mistake is a clear error naming file:line:key, exit 2") {
     CHECK(WEXITSTATUS(st) == 2);
     CHECK_THAT(d.log_text(), Catch::Contains("loop.rate: 5 is out of range; allowed [10, 20000] Hz"));
 }
+
+namespace {
+// Runs suspctl against a socket; returns exit code and what it printed.
+std::pair<int, std::string> suspctl(const std::string& sock, std::vector<std::string> words) {
+    const auto outp = (Daemon::dir() / "suspctl.out").string();
+    std::vector<std::string> args = {SUSPCTL_BIN, "--socket", sock};
+    args.insert(args.end(), words.begin(), words.end());
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, outp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    pid_t pid = -1;
+    REQUIRE(posix_spawn(&pid, SUSPCTL_BIN, &fa, nullptr, argv.data(), environ) == 0);
+    posix_spawn_file_actions_destroy(&fa);
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    std::ifstream in(outp);
+    std::stringstream s;
+    s << in.rdbuf();
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, s.str()};
+}
+}  // namespace
+
+TEST_CASE("suspctl drives the running daemon: status, disarm, controller, arm, gains, record") {
+    const std::string sock = (Daemon::dir() / "ctl.sock").string();
+    Daemon d("ctl", {"--set", "socket.path=" + sock});
+    REQUIRE(d.wait_log("READY"));
+    auto [rc, out] = suspctl(sock, {"status"});
+    REQUIRE(rc == 0);
+    auto st = nlohmann::json::parse(out);
+    CHECK(st["state"] == "IDLE");  // no --arm: waits for an operator
+    CHECK(st["controller"] == "smc-ndob");
+    CHECK(st.contains("latency_us"));
+    CHECK(st["gains"]["lambda"] == 10.0);
+
+    CHECK(suspctl(sock, {"controller", "smc"}).first == 0);
+    CHECK(suspctl(sock, {"arm"}).first == 0);
+    auto refused = suspctl(sock, {"controller", "passive"});
+    CHECK(refused.first == 1);
+    CHECK_THAT(refused.second, Catch::Contains("IDLE only"));
+    auto bad = suspctl(sock, {"gains", "set", "lambda=0"});
+    CHECK(bad.first == 1);
+    CHECK_THAT(bad.second, Catch::Contains("lambda: 0 is out of range; allowed > 0"));
+    CHECK(suspctl(sock, {"gains", "set", "lambda=12", "eta=15"}).first == 0);
+    const std::string rec = (Daemon::dir() / "ctl.rec").string();
+    fs::remove(rec);
+    CHECK(suspctl(sock, {"record", "start", rec}).first == 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    CHECK(suspctl(sock, {"record", "stop"}).first == 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let a status snapshot catch up
+    std::tie(rc, out) = suspctl(sock, {"status"});
+    st = nlohmann::json::parse(out);
+    CHECK(st["state"] == "ARMED");
+    CHECK(st["controller"] == "smc");
+    CHECK(st["gains"]["lambda"] == 12.0);
+    CHECK(st["gains"]["eta"] == 15.0);
+    ::kill(d.pid, SIGTERM);
+    CHECK(WEXITSTATUS(d.wait_exit()) == 0);
+    const Read r = read_recording(rec);
+    CHECK(r.ticks.size() > 300);  // about half a second at 1 kHz
+    CHECK(r.status.tail == daemon::TailState::Clean);
+}

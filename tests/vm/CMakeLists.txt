@@ -46,6 +46,21 @@ if(SUSPD_VM_BENCH_EMULATOR AND TARGET suspd_sim AND TARGET suspd_control)
       suspd_vm_test(NAME vm_bench_emulator TIMEOUT 180
         GUEST_COMMAND "emulator_passive_sine.sh"
         FILES $<TARGET_FILE:bench_emulator> ${CMAKE_CURRENT_SOURCE_DIR}/emulator_passive_sine.sh)
+      # The closed loop through the kernel: `suspd run --backend comedi` (config/vm-comedi-test.yaml)
+      # against the emulator for 8 s of the bump at 200 Hz (closed_loop_guest.sh), then, on the
+      # host, the metrics against `suspd sim` on vm-paper-bump.yaml (closed_loop_check.py).
+      # suspd finds its config through SUSPD_CONFIG_DIR, an absolute path into this source
+      # tree: config/ goes into the guest at that same path. About 40 s under TCG.
+      find_package(Python3 COMPONENTS Interpreter)
+      if(TARGET suspd AND Python3_Interpreter_FOUND)
+        suspd_vm_test(NAME vm_closed_loop TIMEOUT 200
+          GUEST_COMMAND "closed_loop_guest.sh ${PROJECT_SOURCE_DIR}/config/vm-comedi-test.yaml 8"
+          FILES $<TARGET_FILE:bench_emulator> $<TARGET_FILE:suspd> ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_guest.sh
+                ${PROJECT_SOURCE_DIR}/config=${PROJECT_SOURCE_DIR}/config
+          HOST_CHECK "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_check.py --suspd $<TARGET_FILE:suspd> --scenario ${CMAKE_CURRENT_SOURCE_DIR}/vm-paper-bump.yaml")
+      else()
+        message(STATUS "tests/vm: vm_closed_loop skipped (no suspd target or no python3)")
+      endif()
     endif()
   else()
     message(STATUS "tests/vm: bench_emulator skipped (sim Plant/roads or control metrics not implemented yet)")

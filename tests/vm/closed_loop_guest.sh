@@ -68,9 +68,9 @@ until grep -q -- '-> ARMED' /tmp/suspd.log; do
 done
 echo "SUSPD-VM suspd armed after ~$((n / 10)).$((n % 10)) s; starting the plant"
 
-# The emulator on CPU 0, below suspd's loop (SCHED_FIFO 80 on CPU 1).
+# The emulator on suspd's CPU 1, below its loop (SCHED_FIFO 80).
 # shellcheck disable=SC2086
-taskset -c 0 bench_emulator $bench --duration "$dur" --rt-priority 70 >/tmp/emu.json
+taskset -c 1 bench_emulator $bench --duration "$dur" --rt-priority 70 >/tmp/emu.json
 erc=$?
 
 # 4. Stop the daemon as systemd would.
