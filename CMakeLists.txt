@@ -49,3 +49,18 @@ endif()
 if(SUSPD_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# Installation on the bench PC (cmake --install build): binaries, configuration, and the
+# systemd/udev integration (see systemd/).
+include(GNUInstallDirs)
+install(TARGETS suspd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET suspctl)
+  install(TARGETS suspctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(FILES config/bench.yaml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/suspd)
+install(DIRECTORY config/gains DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/suspd)
+install(DIRECTORY config/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/suspd)
+install(FILES systemd/suspd.service DESTINATION lib/systemd/system)
+install(FILES systemd/suspd.sysusers DESTINATION lib/sysusers.d RENAME suspd.conf)
+install(FILES systemd/suspd.tmpfiles DESTINATION lib/tmpfiles.d RENAME suspd.conf)
+install(FILES systemd/90-suspd-comedi.rules DESTINATION lib/udev/rules.d)

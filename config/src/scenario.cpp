@@ -1,6 +1,7 @@
 #include "suspd/config/scenario.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 
 #include "schema.hpp"
@@ -12,7 +13,15 @@ using detail::Range;
 using detail::Reader;
 
 namespace {
-fs::path scenario_dir() { return fs::path(SUSPD_CONFIG_DIR) / "scenarios"; }
+// $SUSPD_CONFIG_DIR first (an installed daemon, a user's own set), else the tree this
+// binary was built from, else the installed copy.
+fs::path scenario_dir() {
+    if (const char* env = std::getenv("SUSPD_CONFIG_DIR"); env != nullptr && *env != '\0')
+        return fs::path(env) / "scenarios";
+    const fs::path built = fs::path(SUSPD_CONFIG_DIR) / "scenarios";
+    if (fs::exists(built)) return built;
+    return fs::path(SUSPD_INSTALLED_CONFIG_DIR) / "scenarios";
+}
 }  // namespace
 
 std::vector<std::string> scenario_names() {

@@ -5,3 +5,33 @@ suspd_test(test_run SOURCES test_supervisor_faults.cpp test_live_gains.cpp test_
 suspd_test(test_daemon_process SOURCES test_daemon_process.cpp LIBS suspd_daemon LABELS process)
 target_compile_definitions(test_daemon_process PRIVATE SUSPD_BIN="$<TARGET_FILE:suspd>" SUSPCTL_BIN="$<TARGET_FILE:suspctl>")
 add_dependencies(test_daemon_process suspd suspctl)
+
+# The loop, the command path (DaemonControl -> lock-free mailbox -> loop), the snapshots
+# and the recorder under ThreadSanitizer: every library source built again with
+# -fsanitize=thread into one archive, so no uninstrumented suspd code hides a race.
+option(SUSPD_TSAN_TESTS "Build the ThreadSanitizer run of the daemon's threads" ON)
+if(SUSPD_TSAN_TESTS AND NOT SUSPD_SANITIZE)
+  file(GLOB _tsan_src CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/control/src/*.cpp ${PROJECT_SOURCE_DIR}/sim/src/*.cpp
+    ${PROJECT_SOURCE_DIR}/drivers/src/*.cpp ${PROJECT_SOURCE_DIR}/config/src/*.cpp
+    ${PROJECT_SOURCE_DIR}/daemon/src/*.cpp)
+  add_library(suspd_tsan_all STATIC ${_tsan_src})
+  target_include_directories(suspd_tsan_all PUBLIC
+    ${PROJECT_SOURCE_DIR}/control/include ${PROJECT_SOURCE_DIR}/sim/include ${PROJECT_SOURCE_DIR}/drivers/include
+    ${PROJECT_SOURCE_DIR}/config/include ${PROJECT_SOURCE_DIR}/daemon/include)
+  target_compile_definitions(suspd_tsan_all PUBLIC EIGEN_MAX_ALIGN_BYTES=16
+    SUSPD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" SUSPD_INSTALLED_CONFIG_DIR="/usr/share/suspd")
+  target_compile_options(suspd_tsan_all PUBLIC -fsanitize=thread -fno-omit-frame-pointer -O1 -g)
+  target_link_options(suspd_tsan_all PUBLIC -fsanitize=thread)
+  target_link_libraries(suspd_tsan_all PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json
+    CLI11::CLI11 PkgConfig::SYSTEMD PkgConfig::COMEDI Threads::Threads)
+  add_executable(test_run_tsan ${PROJECT_SOURCE_DIR}/tests/support/catch_main.cpp
+    ${PROJECT_SOURCE_DIR}/tests/support/no_alloc.cpp test_live_gains.cpp test_loop_no_alloc.cpp
+    ${PROJECT_SOURCE_DIR}/tests/socket/test_control_socket.cpp)
+  target_include_directories(test_run_tsan PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/socket)
+  target_compile_definitions(test_run_tsan PRIVATE SUSPD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_run_tsan PRIVATE suspd_tsan_all Catch2::Catch2)
+  add_test(NAME run_tsan COMMAND test_run_tsan)
+  set_tests_properties(run_tsan PROPERTIES LABELS tsan TIMEOUT 600
+    ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1")
+endif()
