@@ -66,7 +66,8 @@ void read_channels(Reader& r, drivers::ChannelMap& m) {
     ac.finish();
     Reader v = r.section("valve");
     auto& va = m.valve;
-    va.channel = static_cast<int>(v.integer("channel", va.channel, 0, 3));
+    // The board's own channel count is checked when the device opens (comedi_setup).
+    va.channel = static_cast<int>(v.integer("channel", va.channel, 0, 31));
     va.range = static_cast<int>(v.integer("range", va.range, 0, 15));
     va.v_min = v.number("v_min", va.v_min, Range::closed(-10, 10), "V");
     va.v_max = v.number("v_max", va.v_max, Range::closed(-10, 10), "V");
@@ -118,7 +119,9 @@ DaemonConfig load_daemon_config(const std::string& path, const std::vector<Overr
     c.channels.valve.safe_v = c.channels.valve.bias_v;
     Reader ch = top.section("channels");
     read_channels(ch, c.channels);
-    const std::string why = drivers::check_channel_map(c.channels);
+    // Board-independent checks here (two counters: the 6229's, and so the bench's);
+    // channel counts of the actual board are checked when the device opens.
+    const std::string why = drivers::check_channel_map(c.channels, 2, 32, 32);
     if (!why.empty()) ch.fail("", why);
 
     Reader loop = top.section("loop");

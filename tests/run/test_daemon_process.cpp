@@ -169,7 +169,7 @@ TEST_CASE("SIGKILL leaves a recording readable up to its last complete block") {
     CHECK(r.status.tail != daemon::TailState::Corrupt);
 }
 
-TEST_CASE("SIGHUP reloads the gains at a recorded tick; a bad file is rejected and changes nothing") {
+TEST_CASE("SIGHUP reloads the gains at a recorded tick, and a bad file is rejected and changes nothing") {
     const auto gains = (Daemon::dir() / "hup-gains.yaml").string();
     const auto rec = (Daemon::dir() / "hup.rec").string();
     fs::remove(rec);

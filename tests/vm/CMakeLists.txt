@@ -37,7 +37,7 @@ if(SUSPD_VM_BENCH_EMULATOR AND TARGET suspd_sim AND TARGET suspd_control)
   suspd_vm_room_defines(have_road sim "make_bump_road")
   suspd_vm_room_defines(have_metrics control "MetricsAccumulator::add")
   if(have_plant AND have_road AND have_metrics)
-    add_executable(bench_emulator bench_emulator.cpp bench_io.cpp)
+    add_executable(bench_emulator bench_emulator.cpp bench_io.cpp lockstep.cpp)
     target_link_libraries(bench_emulator PRIVATE suspd_sim suspd_control PkgConfig::COMEDI
       CLI11::CLI11 nlohmann_json::nlohmann_json)
     if(SUSPD_VM_TESTS)
@@ -50,7 +50,7 @@ if(SUSPD_VM_BENCH_EMULATOR AND TARGET suspd_sim AND TARGET suspd_control)
       # against the emulator for 8 s of the bump at 200 Hz (closed_loop_guest.sh), then, on the
       # host, the metrics against `suspd sim` on vm-paper-bump.yaml (closed_loop_check.py).
       # suspd finds its config through SUSPD_CONFIG_DIR, an absolute path into this source
-      # tree: config/ goes into the guest at that same path. About 40 s under TCG.
+      # tree: config/ goes into the guest at that same path. About 30 s under TCG.
       find_package(Python3 COMPONENTS Interpreter)
       if(TARGET suspd AND Python3_Interpreter_FOUND)
         suspd_vm_test(NAME vm_closed_loop TIMEOUT 200

@@ -10,6 +10,8 @@
 //   bench_emulator --rate 1000 --duration 15 --scenario paper-bump --valve-ch 4 --m-per-volt 0.01
 // comedi_test's AO channels power up at mid-scale, 0 V: a valve at 0 V is u0 - 5 V, a hard
 // pull down. Start the controller first, or pass --valve-init 5 so the bench starts at u0.
+// --lockstep starts each period on the controller's new valve command (lockstep.hpp) instead
+// of a free-running clock: the closed-loop test's mode.
 // --duration 0 only publishes the bench at rest (sensors at zero, --valve-init if given) and
 // exits; --read-valve only reads the valve channel's loopback code, prints it and exits.
 // Plant time advances one period per period whatever the wall clock does (under TCG the guest
@@ -32,6 +34,7 @@
 #include <string>
 
 #include "bench_io.hpp"
+#include "lockstep.hpp"
 #include "suspd/control/metrics.hpp"
 #include "suspd/sim/plant.hpp"
 #include "suspd/sim/road.hpp"
@@ -59,6 +62,8 @@ struct Options {
     std::optional<double> valve_init;  // V written to the valve channel before starting
     double plant_hz = 10000.0;   // RK4 rate (MODEL.md §2: 10 kHz)
     int rt_priority = 0;         // SCHED_FIFO priority, 0 for none
+    bool lockstep = false;       // periods paced by the controller's valve writes
+    double poll_us = 200.0;      // us, valve reads while waiting in lock-step
 };
 
 std::unique_ptr<suspd::sim::Road> make_road(const std::string& scenario) {
@@ -148,8 +153,10 @@ Timing timing_of(const Options& o) {
 // \note Real-time: the loop allocates nothing; every object is built before it starts.
 // Plant time advances by exactly one period per iteration whatever the wall clock does, so a
 // late period delays the plant rather than making it jump; late periods are counted.
+// With `lockstep`, its waits replace the clock's (period 0 starts at once).
 void run(const Timing& tm, BenchIo& io, suspd::sim::Plant& plant, const suspd::sim::Road& road,
-         SensorChain& sensors, suspd::control::MetricsAccumulator& metrics, RunStats& st) {
+         SensorChain& sensors, suspd::control::MetricsAccumulator& metrics, RunStats& st,
+         suspd::vmtest::Lockstep* lockstep) {
     const long long period_ns = tm.period_ns;
     const auto& p = plant.params();
     // The valve counts as saturated within half a code of a rail: 0 V reads back as the code
@@ -170,11 +177,13 @@ void run(const Timing& tm, BenchIo& io, suspd::sim::Plant& plant, const suspd::s
         }
     } wall{st, start};
     for (long k = 0; k < tm.n && g_stop == 0; ++k) {
-        double u = 0.0;
-        if (!io.read_valve(u)) {
+        lsampl_t code = 0;
+        if (!(lockstep != nullptr && k > 0 ? lockstep->wait(io, code) : io.read_valve_code(code))) {
             ++st.io_errors;
             return;
         }
+        if (lockstep != nullptr && k == 0) lockstep->start(start, code);
+        const double u = io.to_volts(code);
         const bool saturated = u <= p.u_min + half_lsb || u >= p.u_max - half_lsb;
         for (int i = 0; i < tm.substeps; ++i) {
             if (!plant.step(u, tm.h, road)) {
@@ -202,6 +211,7 @@ void run(const Timing& tm, BenchIo& io, suspd::sim::Plant& plant, const suspd::s
         st.valve_max = std::max(st.valve_max, u);
         st.valve_sum += u;
         ++st.periods;
+        if (lockstep != nullptr) continue;
 
         next += period_ns;
         clock_gettime(CLOCK_MONOTONIC, &now);
@@ -230,6 +240,9 @@ int main(int argc, char** argv) {
     app.add_option("--accel-ch", o.accel_ch, "AO channel of the acceleration signal (chassis, wheel, road: 0-2)")
         ->check(CLI::Range(3u, 31u));
     app.add_flag("--read-valve", o.read_valve, "Only read the valve channel's loopback code, print it, exit");
+    app.add_flag("--lockstep", o.lockstep, "Start each period on the controller's new valve command (see lockstep.hpp)");
+    app.add_option("--poll-us", o.poll_us, "Valve read interval while waiting in lock-step (us)")
+        ->check(CLI::Range(10.0, 100000.0));
     app.add_option("--m-per-volt", o.m_per_volt, "Scale of the position signals (m/V)")->check(CLI::PositiveNumber);
     app.add_option("--accel-v-per-g", o.accel_v_per_g, "Scale of the acceleration signal (V/g)")
         ->check(CLI::PositiveNumber);
@@ -275,7 +288,8 @@ int main(int argc, char** argv) {
         setup_realtime(o.rt_priority);
 
         RunStats st;
-        run(tm, io, plant, *road, sensors, metrics, st);
+        suspd::vmtest::Lockstep lockstep(tm.period_ns, std::llround(o.poll_us * 1.0e3));
+        run(tm, io, plant, *road, sensors, metrics, st, o.lockstep ? &lockstep : nullptr);
         const bool loopback_ok = io.verify_loopback();
 
         const suspd::control::Metrics m = metrics.result();
@@ -291,6 +305,11 @@ int main(int argc, char** argv) {
         j["wall_s"] = st.wall_s;
         j["late_periods"] = st.late_periods;
         j["max_late_us"] = st.max_late_us;
+        if (o.lockstep) {
+            const auto& ls = lockstep.stats();
+            j["lockstep"] = {{"triggered", ls.triggered}, {"fallbacks", ls.fallbacks}, {"polls", ls.polls},
+                             {"max_wait_us", ls.max_wait_us}};
+        }
         j["stopped_by_signal"] = g_stop != 0;
         j["io_errors"] = st.io_errors;
         j["plant_refused"] = st.refused ? st.refused : "";

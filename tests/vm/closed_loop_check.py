@@ -92,6 +92,9 @@ def main():
           f"suspd {stats.get('overruns')} overruns, {stats.get('missed_ticks')} missed ticks, latency max "
           f"{stats.get('latency_us', {}).get('max', float('nan')):.0f} us; exit {stats.get('exit_reason')}")
 
+    before = marked_json(log, "SUSPD-VM-VALVE-BEFORE")
+    if before is not None:
+        print(f"  valve AO {before['valve_ch']} just before SIGTERM: code {before['code']} ({before['volts']:.5f} V)")
     # The safe voltage after the run: nearbyint((5 + 10) / 20 * 65535) = 49151 on +-10 V / 16 bit.
     lo, hi = valve["range"]
     want = round((5.0 - lo) / (hi - lo) * valve["maxdata"])

@@ -18,12 +18,18 @@
 #      so however long the hand-over takes, the plant's t = 0 meets a controller in the state
 #      the reference's has at t = 0. The emulator's metrics cover its own run only: they are
 #      the reference's metrics over the same D seconds.
-#   Both loops then tick at 200 Hz on the same CLOCK_MONOTONIC. An emulator period reads the
-#   valve, steps the plant and writes the sensors; a suspd tick reads the sensors and writes
-#   the valve in between, so the sensors of plant time t meet the valve applied from t, as
-#   in the reference. A tick that straddles the emulator's read adds one period of delay.
+#   The hand-over. suspd ticks at 200 Hz on its own deadlines. An emulator period reads the
+#   valve, steps the plant one period and writes the sensors; for the loop to be the
+#   reference's, each suspd tick must fall between the emulator's write and its next read.
+#   Free-running at the same period, the phase of the two clocks is arbitrary (and TCG's
+#   stalls move it): a tick that overlaps a period hands a sample over one period late, and
+#   with one period of delay this 200 Hz loop is unstable (rms_acc ~50 m/s^2 in-process).
+#   So the emulator runs --lockstep (lockstep.hpp): each period starts when suspd's new valve
+#   code appears, or half a period after it was due (a repeated code, a missed tick). Both
+#   run on CPU 1, suspd's loop above the emulator: a stall of that CPU stops both together.
 #   4. When the emulator ends, suspd gets SIGTERM (its --duration is only a backstop, the
-#      hand-over time being unknown); its stop path writes the safe voltage.
+#      hand-over time being unknown); its stop path writes the safe voltage. The valve's code
+#      just before (SUSPD-VM-VALVE-BEFORE) shows what the read-back in 5. replaced.
 #   5. `bench_emulator --read-valve` reads AO 3 back through AI 3: it must be the safe code.
 # Prints the emulator's JSON (SUSPD-VM-EMU), suspd's --stats-json (SUSPD-VM-STATS, one line)
 # and the valve read-back (SUSPD-VM-VALVE) for closed_loop_check.py, which runs on the host.
@@ -70,10 +76,13 @@ echo "SUSPD-VM suspd armed after ~$((n / 10)).$((n % 10)) s; starting the plant"
 
 # The emulator on suspd's CPU 1, below its loop (SCHED_FIFO 80).
 # shellcheck disable=SC2086
-taskset -c 1 bench_emulator $bench --duration "$dur" --rt-priority 70 >/tmp/emu.json
+taskset -c 1 bench_emulator $bench --duration "$dur" --rt-priority 70 --lockstep >/tmp/emu.json
 erc=$?
 
-# 4. Stop the daemon as systemd would.
+# 4. What suspd drives just before it stops (the emulator is gone, the sensors frozen), then
+# stop it as systemd would.
+# shellcheck disable=SC2086
+bench_emulator $bench --read-valve >/tmp/valve_before.json && echo "SUSPD-VM-VALVE-BEFORE $(cat /tmp/valve_before.json)"
 kill -TERM "$spid"
 wait "$spid"
 src=$?
@@ -87,9 +96,18 @@ bench_emulator $bench --read-valve >/tmp/valve.json || fail "reading the valve c
 echo "SUSPD-VM-VALVE $(cat /tmp/valve.json)"
 
 bad=0
-[ "$erc" -eq 0 ] && echo "ok - bench_emulator exited 0 (no I/O error, loopback verified)" \
-    || { echo "FAIL - bench_emulator exited with $erc"; bad=1; }
-[ "$src" -eq 0 ] && echo "ok - suspd run exited 0" || { echo "FAIL - suspd run exited with $src"; bad=1; }
+if [ "$erc" -eq 0 ]; then
+    echo "ok - bench_emulator exited 0 (no I/O error, loopback verified)"
+else
+    echo "FAIL - bench_emulator exited with $erc"
+    bad=1
+fi
+if [ "$src" -eq 0 ]; then
+    echo "ok - suspd run exited 0"
+else
+    echo "FAIL - suspd run exited with $src"
+    bad=1
+fi
 # The safe code, as suspd's nominal conversion makes it on +-10 V / 16 bit:
 #   code = nearbyint((5 - (-10)) / 20 * 65535) = nearbyint(49151.25) = 49151.
 awk '
