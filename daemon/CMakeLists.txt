@@ -3,7 +3,7 @@ file(GLOB SUSPD_DAEMON_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(suspd_daemon STATIC ${SUSPD_DAEMON_LIB_SOURCES})
 target_include_directories(suspd_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(suspd_daemon PUBLIC suspd_control suspd_sim suspd_drivers suspd_config
-  spdlog::spdlog nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads)
+  spdlog::spdlog nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 add_executable(suspd main.cpp)
 target_link_libraries(suspd PRIVATE suspd_daemon)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/suspctl.cpp)

@@ -1,8 +1,17 @@
-// sd_notify wrappers and the watchdog ping policy.
+// The systemd notification protocol (sd_notify(3)) and the watchdog ping policy.
+// The protocol is one datagram to $NOTIFY_SOCKET; speaking it directly rather than
+// through libsystemd keeps six libraries (libgcrypt, liblzma, libzstd, liblz4, libcap,
+// libgpg-error) out of a process whose every page mlockall() pins.
 #include "suspd/daemon/notify.hpp"
 
-#include <systemd/sd-daemon.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
 #include <string>
 
 namespace suspd::daemon {
@@ -17,7 +26,24 @@ std::string one_line(std::string_view text) {
     return s;
 }
 
-int send(const std::string& state) { return ::sd_notify(0, state.c_str()); }
+// Returns > 0 when sent, 0 when not under systemd (no $NOTIFY_SOCKET), -errno on failure.
+int send(const std::string& state) {
+    const char* path = std::getenv("NOTIFY_SOCKET");
+    if (path == nullptr || *path == '\0') return 0;
+    const std::size_t len = std::strlen(path);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    if ((path[0] != '/' && path[0] != '@') || len >= sizeof addr.sun_path) return -EINVAL;
+    std::memcpy(addr.sun_path, path, len);
+    if (path[0] == '@') addr.sun_path[0] = '\0';  // abstract namespace
+    const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    if (fd < 0) return -errno;
+    const auto alen = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + len);
+    const ssize_t n = ::sendto(fd, state.data(), state.size(), MSG_NOSIGNAL, reinterpret_cast<sockaddr*>(&addr), alen);
+    const int err = errno;
+    ::close(fd);
+    return n < 0 ? -err : 1;
+}
 
 }  // namespace
 
@@ -28,8 +54,15 @@ int notify_watchdog() { return send("WATCHDOG=1"); }
 int notify_ready_status(std::string_view text) { return send("READY=1\nSTATUS=" + one_line(text)); }
 
 std::int64_t watchdog_ping_interval_ns() {
-    std::uint64_t usec = 0;
-    if (::sd_watchdog_enabled(0, &usec) <= 0 || usec == 0) return 0;
+    // As sd_watchdog_enabled(3): WATCHDOG_USEC, and WATCHDOG_PID (when set) must be us.
+    const char* u = std::getenv("WATCHDOG_USEC");
+    if (u == nullptr) return 0;
+    char* end = nullptr;
+    const unsigned long long usec = std::strtoull(u, &end, 10);
+    if (end == u || *end != '\0' || usec == 0) return 0;
+    if (const char* pid = std::getenv("WATCHDOG_PID"); pid != nullptr && *pid != '\0') {
+        if (std::strtoll(pid, nullptr, 10) != static_cast<long long>(::getpid())) return 0;
+    }
     // sd_watchdog_enabled(3): "ping at half the interval" leaves a full half as margin.
     return static_cast<std::int64_t>(usec) * 1000 / 2;
 }

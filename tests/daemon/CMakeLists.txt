@@ -10,7 +10,7 @@ set(SUSPD_RT_SOURCES
   ${SUSPD_RT_DIR}/signals.cpp)
 add_library(suspd_daemon_rt STATIC ${SUSPD_RT_SOURCES})
 target_include_directories(suspd_daemon_rt PUBLIC ${PROJECT_SOURCE_DIR}/daemon/include)
-target_link_libraries(suspd_daemon_rt PUBLIC nlohmann_json::nlohmann_json PkgConfig::SYSTEMD Threads::Threads)
+target_link_libraries(suspd_daemon_rt PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
 
 suspd_test(test_spsc SOURCES test_spsc.cpp spsc_threads.cpp LIBS suspd_daemon_rt LABELS unit)
 suspd_test(test_recording SOURCES test_recording.cpp LIBS suspd_daemon_rt LABELS unit)
