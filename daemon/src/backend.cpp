@@ -1,6 +1,7 @@
 #include "suspd/daemon/backend.hpp"
 
 #include "suspd/config/scenario.hpp"
+#include "suspd/daemon/pipeline.hpp"
 #include "suspd/drivers/comedi_api.hpp"
 #include "suspd/drivers/comedi_daq.hpp"
 #include "suspd/drivers/sim_daq.hpp"
@@ -13,12 +14,7 @@ std::unique_ptr<drivers::Daq> make_daq(const config::DaemonConfig& cfg, const st
     // The simulated bench: the scenario's plant, road, sensor realism and faults, behind
     // the bench's own channel map, advancing one period per tick.
     const config::Scenario sc = config::load_scenario(cfg.sim.scenario);
-    drivers::SimDaqConfig dc;
-    dc.plant = sc.plant;
-    dc.sensors = sc.sensors;
-    dc.plant_rate_hz = sc.plant_rate_hz;
-    dc.control_rate_hz = cfg.loop.rate_hz;
-    dc.faults = sc.faults;
+    const drivers::SimDaqConfig dc = sim_daq_config(sc, cfg.loop.rate_hz);
     std::unique_ptr<sim::Road> road = config::make_road(sc.road);
     if (cfg.sim.repeat) road = sim::make_repeating_road(std::move(road), sc.duration);
     return std::make_unique<drivers::SimDaq>(dc, std::shared_ptr<const sim::Road>(std::move(road)));

@@ -11,16 +11,15 @@
 #include <fstream>
 
 #include "suspd/config/daemon_config.hpp"
-#include "suspd/control/controller_factory.hpp"
 #include "suspd/daemon/backend.hpp"
 #include "suspd/daemon/commands.hpp"
 #include "suspd/daemon/control_socket.hpp"
 #include "suspd/daemon/daemon_control.hpp"
 #include "suspd/daemon/notify.hpp"
+#include "suspd/daemon/pipeline.hpp"
 #include "suspd/daemon/recorder.hpp"
 #include "suspd/daemon/rt_loop.hpp"
 #include "suspd/daemon/signals.hpp"
-#include "suspd/drivers/units.hpp"
 
 namespace suspd::daemon {
 
@@ -166,19 +165,14 @@ int run_run_command(const RunArgs& a) {
     spdlog::info("{} backend open; valve at its safe voltage {:.3f} V", backend, daq->last_written());
 
     // The pipeline, built once: nothing below allocates once the loop runs.
-    const double Ts = 1.0 / cfg.loop.rate_hz;
-    drivers::Units units(cfg.channels, daq->ai_slots());
-    control::StateEstimator estimator(cfg.estimator, Ts);
-    Supervisor supervisor(cfg.supervisor);
-    Tick tick(*daq, units, estimator, supervisor, cfg.channels.zero_samples > 0);
-    const control::ValveRange valve{cfg.channels.valve.v_min, cfg.channels.valve.v_max, cfg.channels.valve.bias_v};
-    std::array<std::unique_ptr<control::Controller>, 3> owned;
-    std::array<control::Controller*, 3> ctrls{};
-    for (int k = 0; k < 3; ++k) {
-        owned[static_cast<std::size_t>(k)] =
-            control::make_controller(static_cast<control::ControllerKind>(k), cfg.model, valve, cfg.gains, Ts);
-        ctrls[static_cast<std::size_t>(k)] = owned[static_cast<std::size_t>(k)].get();
-    }
+    PipelineSpec spec;
+    spec.rate_hz = cfg.loop.rate_hz;
+    spec.zero = cfg.channels.zero_samples > 0;
+    spec.estimator = cfg.estimator;
+    spec.supervisor = cfg.supervisor;
+    spec.model = cfg.model;
+    spec.gains = cfg.gains;
+    Pipeline pipe(*daq, cfg.channels, spec);
 
     Recorder::Options ro;
     ro.tick_capacity = static_cast<std::size_t>(cfg.recording.queue_ticks);
@@ -203,7 +197,7 @@ int run_run_command(const RunArgs& a) {
     if (cfg.loop.cpu >= 0) lo.cpus = {cfg.loop.cpu};
     lo.stack_prefault_kib = static_cast<std::size_t>(cfg.loop.prefault_stack_kib);
     MonotonicClock clock;
-    RtLoop loop(tick, *daq, ctrls, &recorder, clock, lo);
+    RtLoop loop(pipe.tick(), *daq, pipe.controllers(), &recorder, clock, lo);
     const RtReport thread_rt = loop.start();
     rt.steps.insert(rt.steps.end(), thread_rt.steps.begin(), thread_rt.steps.end());
     if (!rt.all_ok()) {

@@ -10,10 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "suspd/control/controller_factory.hpp"
-#include "suspd/daemon/tick.hpp"
-#include "suspd/drivers/sim_daq.hpp"
-#include "suspd/drivers/units.hpp"
+#include "suspd/daemon/pipeline.hpp"
 
 namespace suspd::daemon {
 
@@ -80,28 +77,22 @@ SimRunResult run_scenario(const config::Scenario& sc, control::ControllerKind ki
     SimRunResult res;
     res.kind = kind;
     const double Ts = 1.0 / sc.control_rate_hz;
-
-    drivers::SimDaqConfig dc;
-    dc.plant = sc.plant;
-    dc.sensors = sc.sensors;
-    dc.plant_rate_hz = sc.plant_rate_hz;
-    dc.control_rate_hz = sc.control_rate_hz;
-    dc.faults = sc.faults;
-    drivers::SimDaq daq(dc, config::make_road(sc.road));
+    drivers::SimDaq daq(sim_daq_config(sc, sc.control_rate_hz), config::make_road(sc.road));
     const drivers::ChannelMap map = sim_channel_map(sc);
     daq.open(map);
 
-    drivers::Units units(map, daq.ai_slots());
-    control::StateEstimator est(sc.estimator, Ts);
-    SupervisorLimits lim;
-    lim.enabled = false;  // offline studies run to the end; non-finite values still stop the loop
-    lim.rattle_space = sc.plant.xR;
-    Supervisor sup(lim);
-    Tick tick(daq, units, est, sup, /*zero=*/false);
-
-    control::ValveRange valve{sc.plant.u_min, sc.plant.u_max, sc.plant.u0};
-    auto ctrl = control::make_controller(kind, config::design_model(sc.plant), valve, sc.gains, Ts);
-    tick.set_controller(ctrl.get());
+    PipelineSpec spec;
+    spec.rate_hz = sc.control_rate_hz;
+    spec.zero = false;  // offline runs start at rest with known counts
+    spec.estimator = sc.estimator;
+    spec.supervisor.enabled = false;  // studies run to the end; non-finite values still stop the loop
+    spec.supervisor.rattle_space = sc.plant.xR;
+    spec.model = config::design_model(sc.plant);
+    spec.gains = sc.gains;
+    Pipeline pipe(daq, map, spec);
+    Tick& tick = pipe.tick();
+    tick.set_controller(pipe.controller(kind));
+    const control::ValveRange valve{map.valve.v_min, map.valve.v_max, map.valve.bias_v};
 
     TruthSink sink{control::MetricsAccumulator(sc.plant_rate_hz, sc.plant.xR)};
     daq.set_truth_observer(&TruthSink::observe, &sink);

@@ -4,12 +4,9 @@
 
 #include "no_alloc.hpp"
 #include "suspd/config/scenario.hpp"
-#include "suspd/control/controller_factory.hpp"
 #include "suspd/control/metrics.hpp"
 #include "suspd/daemon/sim_run.hpp"
-#include "suspd/daemon/tick.hpp"
-#include "suspd/drivers/sim_daq.hpp"
-#include "suspd/drivers/units.hpp"
+#include "suspd/daemon/pipeline.hpp"
 
 using namespace suspd;
 
@@ -18,29 +15,23 @@ TEST_CASE("thousands of pipeline ticks on the simulated bench allocate nothing")
     config::ScenarioOptions o;
     o.sets = {{"sensors.level", "bench"}};
     const config::Scenario sc = config::load_scenario("paper-bump", o);
-    const double Ts = 1.0 / sc.control_rate_hz;
-    drivers::SimDaqConfig dc;
-    dc.plant = sc.plant;
-    dc.sensors = sc.sensors;
-    dc.plant_rate_hz = sc.plant_rate_hz;
-    dc.control_rate_hz = sc.control_rate_hz;
-    drivers::SimDaq daq(dc, config::make_road(sc.road));
+    drivers::SimDaq daq(daemon::sim_daq_config(sc, sc.control_rate_hz), config::make_road(sc.road));
     const auto map = daemon::sim_channel_map(sc);
     daq.open(map);
-    drivers::Units units(map, daq.ai_slots());
-    control::StateEstimator est(sc.estimator, Ts);
-    config::SupervisorLimits lim;  // supervisor fully enabled: its checks run too
-    daemon::Supervisor sup(lim);
-    daemon::Tick tick(daq, units, est, sup, /*zero=*/true);
-    const control::ValveRange valve{sc.plant.u_min, sc.plant.u_max, sc.plant.u0};
-    auto ctrl = control::make_controller(control::ControllerKind::SmcNdob, config::design_model(sc.plant), valve,
-                                         sc.gains, Ts);
+    daemon::PipelineSpec spec;  // supervisor fully enabled: its checks run too
+    spec.rate_hz = sc.control_rate_hz;
+    spec.estimator = sc.estimator;
+    spec.model = config::design_model(sc.plant);
+    spec.gains = sc.gains;
+    daemon::Pipeline pipe(daq, map, spec);
+    daemon::Tick& tick = pipe.tick();
+    control::Controller* ctrl = pipe.controller(control::ControllerKind::SmcNdob);
     control::MetricsAccumulator metrics(sc.control_rate_hz, sc.plant.xR);
 
     // Warm up: zeroing, then arm (the estimator and controller start here, not under the hook).
     for (std::uint64_t k = 0; k < 600; ++k) tick.run(k, 0, 0);
     REQUIRE(tick.zeroed());
-    REQUIRE(tick.arm(ctrl.get()));
+    REQUIRE(tick.arm(ctrl));
 
     test::NoAllocScope guard;
     for (std::uint64_t k = 600; k < 6600; ++k) {

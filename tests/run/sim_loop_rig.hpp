@@ -5,10 +5,9 @@
 #include <thread>
 
 #include "suspd/config/daemon_config.hpp"
-#include "suspd/control/controller_factory.hpp"
 #include "suspd/daemon/backend.hpp"
+#include "suspd/daemon/pipeline.hpp"
 #include "suspd/daemon/rt_loop.hpp"
-#include "suspd/drivers/units.hpp"
 
 namespace suspd::test {
 
@@ -29,11 +28,7 @@ private:
 struct SimLoopRig {
     config::DaemonConfig cfg;
     std::unique_ptr<drivers::Daq> daq;
-    std::unique_ptr<drivers::Units> units;
-    std::unique_ptr<control::StateEstimator> est;
-    std::unique_ptr<daemon::Supervisor> sup;
-    std::unique_ptr<daemon::Tick> tick;
-    std::array<std::unique_ptr<control::Controller>, 3> owned;
+    std::unique_ptr<daemon::Pipeline> pipe;
     std::unique_ptr<daemon::Recorder> recorder;
     PacedFakeClock clock;
     std::unique_ptr<daemon::RtLoop> loop;
@@ -43,17 +38,13 @@ struct SimLoopRig {
                                          {{"channels.zero_samples", "50"}});
         daq = daemon::make_daq(cfg, "sim");
         daq->open(cfg.channels);
-        const double Ts = 1.0 / cfg.loop.rate_hz;
-        units = std::make_unique<drivers::Units>(cfg.channels, daq->ai_slots());
-        est = std::make_unique<control::StateEstimator>(cfg.estimator, Ts);
-        sup = std::make_unique<daemon::Supervisor>(cfg.supervisor);
-        tick = std::make_unique<daemon::Tick>(*daq, *units, *est, *sup, true);
-        const control::ValveRange valve{cfg.channels.valve.v_min, cfg.channels.valve.v_max, cfg.channels.valve.bias_v};
-        std::array<control::Controller*, 3> ctrls{};
-        for (std::size_t k = 0; k < 3; ++k) {
-            owned[k] = control::make_controller(static_cast<control::ControllerKind>(k), cfg.model, valve, cfg.gains, Ts);
-            ctrls[k] = owned[k].get();
-        }
+        daemon::PipelineSpec spec;
+        spec.rate_hz = cfg.loop.rate_hz;
+        spec.estimator = cfg.estimator;
+        spec.supervisor = cfg.supervisor;
+        spec.model = cfg.model;
+        spec.gains = cfg.gains;
+        pipe = std::make_unique<daemon::Pipeline>(*daq, cfg.channels, spec);
         recorder = std::make_unique<daemon::Recorder>();
         daemon::RtLoopOptions lo;
         lo.rate_hz = cfg.loop.rate_hz;
@@ -61,7 +52,7 @@ struct SimLoopRig {
         lo.arm_when_ready = true;
         lo.fifo_priority = 0;  // no privileges needed in tests
         lo.stack_prefault_kib = 64;
-        loop = std::make_unique<daemon::RtLoop>(*tick, *daq, ctrls, recorder.get(), clock, lo);
+        loop = std::make_unique<daemon::RtLoop>(pipe->tick(), *daq, pipe->controllers(), recorder.get(), clock, lo);
     }
 };
 

@@ -23,6 +23,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Starts `args` with stdout and stderr into `log`; returns the pid.
+pid_t spawn(std::vector<std::string> args, const std::string& log) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    REQUIRE(rc == 0);
+    return pid;
+}
+
 struct Daemon {
     pid_t pid = -1;
     std::string log;
@@ -39,15 +55,7 @@ struct Daemon {
                                          "--set", "socket.path=" + (dir() / (name + ".sock")).string(),
                                          "--set", "channels.zero_samples=100"};
         args.insert(args.end(), extra.begin(), extra.end());
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        posix_spawn_file_actions_t fa;
-        posix_spawn_file_actions_init(&fa);
-        posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        posix_spawn_file_actions_adddup2(&fa, 1, 2);
-        REQUIRE(posix_spawn(&pid, SUSPD_BIN, &fa, nullptr, argv.data(), environ) == 0);
-        posix_spawn_file_actions_destroy(&fa);
+        pid = spawn(std::move(args), log);
     }
 
     std::string log_text() const {
@@ -222,16 +230,7 @@ std::pair<int, std::string> suspctl(const std::string& sock, std::vector<std::st
     const auto outp = (Daemon::dir() / "suspctl.out").string();
     std::vector<std::string> args = {SUSPCTL_BIN, "--socket", sock};
     args.insert(args.end(), words.begin(), words.end());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, outp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    pid_t pid = -1;
-    REQUIRE(posix_spawn(&pid, SUSPCTL_BIN, &fa, nullptr, argv.data(), environ) == 0);
-    posix_spawn_file_actions_destroy(&fa);
+    const pid_t pid = spawn(std::move(args), outp);
     int st = 0;
     ::waitpid(pid, &st, 0);
     std::ifstream in(outp);

@@ -3,11 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include "suspd/config/scenario.hpp"
-#include "suspd/control/controller_factory.hpp"
+#include "suspd/daemon/pipeline.hpp"
 #include "suspd/daemon/sim_run.hpp"
-#include "suspd/daemon/tick.hpp"
-#include "suspd/drivers/sim_daq.hpp"
-#include "suspd/drivers/units.hpp"
 
 using namespace suspd;
 using daemon::FaultCause;
@@ -20,41 +17,37 @@ struct Rig {
     config::Scenario sc;
     drivers::ChannelMap map;
     std::unique_ptr<drivers::SimDaq> daq;
-    std::unique_ptr<drivers::Units> units;
-    std::unique_ptr<control::StateEstimator> est;
-    std::unique_ptr<daemon::Supervisor> sup;
-    std::unique_ptr<daemon::Tick> tick;
-    std::unique_ptr<control::Controller> ctrl;
+    std::unique_ptr<daemon::Pipeline> pipe;
+    daemon::Tick* tick = nullptr;
+    control::Controller* ctrl = nullptr;
 
     Rig(std::vector<drivers::Fault> faults, config::SupervisorLimits lim, const std::string& level = "bench") {
         config::ScenarioOptions o;
         o.sets = {{"sensors.level", level}};
         sc = config::load_scenario("paper-bump", o);
-        drivers::SimDaqConfig dc;
-        dc.plant = sc.plant;
-        dc.sensors = sc.sensors;
-        dc.plant_rate_hz = sc.plant_rate_hz;
-        dc.control_rate_hz = sc.control_rate_hz;
+        drivers::SimDaqConfig dc = daemon::sim_daq_config(sc, sc.control_rate_hz);
         dc.faults = std::move(faults);
         daq = std::make_unique<drivers::SimDaq>(dc, config::make_road(sc.road));
         map = daemon::sim_channel_map(sc);
         map.zero_samples = 50;
         daq->open(map);
-        units = std::make_unique<drivers::Units>(map, daq->ai_slots());
-        est = std::make_unique<control::StateEstimator>(sc.estimator, 1.0 / sc.control_rate_hz);
-        lim.rattle_space = sc.plant.xR;
-        sup = std::make_unique<daemon::Supervisor>(lim);
-        tick = std::make_unique<daemon::Tick>(*daq, *units, *est, *sup, true);
-        const control::ValveRange valve{sc.plant.u_min, sc.plant.u_max, sc.plant.u0};
-        ctrl = control::make_controller(control::ControllerKind::SmcNdob, config::design_model(sc.plant), valve,
-                                        sc.gains, 1.0 / sc.control_rate_hz);
+        daemon::PipelineSpec spec;
+        spec.rate_hz = sc.control_rate_hz;
+        spec.estimator = sc.estimator;
+        spec.supervisor = lim;
+        spec.supervisor.rattle_space = sc.plant.xR;
+        spec.model = config::design_model(sc.plant);
+        spec.gains = sc.gains;
+        pipe = std::make_unique<daemon::Pipeline>(*daq, map, spec);
+        tick = &pipe->tick();
+        ctrl = pipe->controller(control::ControllerKind::SmcNdob);
     }
 
     // Runs until the first FAULT tick (or n ticks); returns that tick's record.
     daemon::TickRecord run_until_fault(std::uint64_t n) {
         for (std::uint64_t k = 0; k < n; ++k) {
             const daemon::TickRecord& r = tick->run(k, 0, 0);
-            if (k == 60) REQUIRE(tick->arm(ctrl.get()));
+            if (k == 60) REQUIRE(tick->arm(ctrl));
             if (r.state == LoopState::Fault) return r;
         }
         return tick->record();
@@ -136,7 +129,7 @@ TEST_CASE("consecutive overruns fault: overruns") {
     Rig rig({}, lim);
     for (std::uint64_t k = 0; k < 100; ++k) {
         rig.tick->run(k, 0, 0);
-        if (k == 60) REQUIRE(rig.tick->arm(rig.ctrl.get()));
+        if (k == 60) REQUIRE(rig.tick->arm(rig.ctrl));
     }
     CHECK(rig.tick->run(100, 0, 2).state == LoopState::Armed);  // two in a row: tolerated
     const auto& r = rig.tick->run(101, 0, 3);
