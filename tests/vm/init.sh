@@ -8,8 +8,9 @@ export PATH=/opt/suspd:/usr/sbin:/usr/bin:/sbin:/bin
 mount -t proc proc /proc
 mount -t sysfs sysfs /sys
 mount -t devtmpfs devtmpfs /dev
-mount -t tmpfs tmpfs /tmp
-mount -t tmpfs tmpfs /run
+# /tmp and /run stay on the initramfs (already a writable ramfs): a tmpfs over them would
+# hide files packed there, such as a source tree that was cloned under /tmp.
+mkdir -p /tmp /run
 mkdir -p /dev/shm /dev/pts /var/tmp /var/lib
 mount -t tmpfs tmpfs /dev/shm
 # The kernel's built-in /dev/console may be missing; devtmpfs now has one.
