@@ -48,13 +48,7 @@ void SmcController::set_gains(const Gains& g) noexcept {
     if (check_gains(g) != nullptr) return;
     const bool was_adaptive = gains_.adaptive.enabled;
     gains_ = g;
-    adapt_.configure(g.adaptive, Ts_);
-    if (!g.adaptive.enabled) {
-        eta_ = g.eta;
-    } else {
-        // Continue from the gain in use, inside the new bounds.
-        eta_ = adapt_.clamp(was_adaptive ? eta_ : g.eta);
-    }
+    eta_ = eta_after_gain_change(adapt_, was_adaptive, g, eta_, Ts_);
 }
 
 }  // namespace suspd::control

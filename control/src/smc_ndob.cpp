@@ -70,12 +70,7 @@ void SmcNdobController::set_gains(const Gains& g) noexcept {
     const bool was_adaptive = gains_.adaptive.enabled;
     gains_ = g;
     ndob_.set_gains(g.v1, g.v2, g.d1dot_tau);
-    adapt_.configure(g.adaptive, Ts_);
-    if (!g.adaptive.enabled) {
-        eta_ = g.eta;
-    } else {
-        eta_ = adapt_.clamp(was_adaptive ? eta_ : g.eta);
-    }
+    eta_ = eta_after_gain_change(adapt_, was_adaptive, g, eta_, Ts_);
 }
 
 }  // namespace suspd::control

@@ -60,4 +60,14 @@ private:
     double input_weight_ = 0.0;
 };
 
+// After a gain change: the switching gain to continue with. Fixed eta, or (adaptive) the
+// gain in use carried into the new bounds, so a retune never steps the control.
+// \note Real-time safe.
+inline double eta_after_gain_change(AdaptiveGainIntegrator& adapt, bool was_adaptive, const Gains& g,
+                                    double eta_now, double Ts) noexcept {
+    adapt.configure(g.adaptive, Ts);
+    if (!g.adaptive.enabled) return g.eta;
+    return adapt.clamp(was_adaptive ? eta_now : g.eta);
+}
+
 }  // namespace suspd::control
