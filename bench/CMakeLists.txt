@@ -8,4 +8,4 @@ add_executable(suspd_bench_control bench_control.cpp)
 target_link_libraries(suspd_bench_control PRIVATE suspd_control Catch2::Catch2)
 
 add_executable(suspd_bench_sim bench_sim.cpp)
-target_link_libraries(suspd_bench_sim PRIVATE suspd_daemon Catch2::Catch2)
+target_link_libraries(suspd_bench_sim PRIVATE suspd_offline Catch2::Catch2)

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "suspd/config/scenario.hpp"
-#include "suspd/daemon/sim_run.hpp"
+#include "suspd/offline/sim_run.hpp"
 #include "suspd/sim/plant.hpp"
 #include "suspd/sim/road.hpp"
 

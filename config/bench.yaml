@@ -55,10 +55,13 @@ gains_file: gains/paper.yaml
 estimator:
   accel_noise: 0.05
   position_noise: 1.0e-5
-supervisor:
+supervisor:                     # every duration in seconds: the same at any loop rate
   rattle_space: 0.04
   deflection_frac: 0.9
   acc_limit: 40.0
+  max_gap_s: 0.005              # a gap this long between two ticks while armed: FAULT (stall)
+  stuck_s: 0.5                  # the accelerometer's code unchanged this long while armed
+  max_saturated_s: 2.0          # the valve at a rail this long while armed
 socket:
   path: /run/suspd/control.sock
   group: iocard

@@ -13,6 +13,7 @@ daq:
   device: /dev/comedi0
   board: comedi_test
   calibration_file: ""          # none exists for comedi_test: nominal conversion, with a warning
+  lock_subdevices: false        # bench_emulator reads the valve's AO and writes the AI loopback
 channels:
   chassis:
     type: analog
@@ -77,10 +78,11 @@ supervisor:
   position_limit: 0.1           # m, the +-10 V span at 0.01 m/V
   # The emulated ideal accelerometer has no noise: at rest its code is constant, legitimately,
   # while suspd waits armed for the emulator to start (well under a second): allow 10 s.
-  stuck_ticks: 2000
+  stuck_s: 10                   # s (2000 ticks at 200 Hz)
   # TCG can stall the guest for tens of milliseconds under host load: tolerate 250 ms.
   max_consecutive_overruns: 50
-  max_saturated_ticks: 400      # 2 s at a rail; the reference never saturates
+  max_gap_s: 0.25               # s, the same 250 ms for a gap between two ticks
+  max_saturated_s: 2.0          # s at a rail; the reference never saturates
 socket:
   path: /tmp/suspd-vm.sock
   group: ""

@@ -8,6 +8,7 @@ PKGS=(
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev catch2
   libcomedi-dev libcomedi0
   libcli11-dev nlohmann-json3-dev
+  clang libclang-rt-14-dev
   python3 python3-numpy python3-matplotlib
 )
 # The VM tests (real Comedi in qemu) and the latency benchmark.

@@ -54,11 +54,38 @@ bool Range::contains(double v) const {
     return true;
 }
 
-Reader::Reader(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
+bool path_within(const std::string& path, const std::string& prefix) {
+    if (prefix.empty()) return true;
+    if (path.compare(0, prefix.size(), prefix) != 0) return false;
+    return path.size() == prefix.size() || path[prefix.size()] == '.' || path[prefix.size()] == '[';
+}
+
+const std::string& Origins::file_of(const std::string& path) const {
+    const std::string* best = &fallback;
+    std::size_t best_len = 0;
+    for (const auto& [p, f] : paths)
+        if (p.size() >= best_len && path_within(path, p)) best = &f, best_len = p.size();
+    return *best;
+}
+
+void Origins::record(const std::string& path, const std::string& file) {
+    std::erase_if(paths, [&](const auto& e) { return path_within(e.first, path); });
+    paths.emplace_back(path, file);
+}
+
+Reader::Reader(YAML::Node node, std::string file, std::string path, std::shared_ptr<const Origins> origins)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), origins_(std::move(origins)) {
     if (node_ && !node_.IsNull() && !node_.IsMap())
-        throw ConfigError(location(node_) + (path_.empty() ? std::string("top level") : path_) +
+        throw ConfigError(location(node_, path_) + (path_.empty() ? std::string("top level") : path_) +
                           ": expected a mapping of keys");
+}
+
+const std::string& Reader::file_of(const std::string& key) const {
+    const YAML::Node& self = node_;
+    const YAML::Node n = self && self.IsMap() ? self[key] : YAML::Node();
+    // A value from --set or a request belongs to the file being loaded.
+    if (!origins_ || !n || n.Mark().is_null()) return file_;
+    return origins_->file_of(full(key));
 }
 
 std::string Reader::full(const std::string& key) const {
@@ -66,16 +93,19 @@ std::string Reader::full(const std::string& key) const {
     return path_.empty() ? key : path_ + "." + key;
 }
 
-std::string Reader::location(const YAML::Node& n) const {
+std::string Reader::location(const YAML::Node& n, const std::string& path) const {
     const YAML::Mark m = n.Mark();
     // Values that came from the command line or a request have no position in any file.
     if (m.is_null() || m.line < 0) return (!file_.empty() && file_[0] == '(') ? file_ + " " : "(--set) ";
-    return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
+    const std::string& file = origins_ ? origins_->file_of(path) : file_;
+    return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
 }
 
 std::string Reader::where(const std::string& key) const {
-    YAML::Node n = node_ && node_.IsMap() ? node_[key] : YAML::Node();
-    return location(n && n.IsDefined() ? n : node_) + full(key);
+    const YAML::Node& self = node_;  // const: a lookup must not insert the key
+    YAML::Node n = self && self.IsMap() ? self[key] : YAML::Node();
+    if (n && n.IsDefined()) return location(n, full(key)) + full(key);
+    return location(node_, path_) + full(key);
 }
 
 void Reader::fail(const std::string& key, const std::string& what) const {
@@ -144,6 +174,10 @@ std::string Reader::string(const std::string& key, const std::string& def) {
 
 std::string Reader::choice(const std::string& key, const std::string& def,
                            std::initializer_list<const char*> allowed) {
+    return choice(key, def, std::span<const char* const>(allowed.begin(), allowed.size()));
+}
+
+std::string Reader::choice(const std::string& key, const std::string& def, std::span<const char* const> allowed) {
     const std::string v = string(key, def);
     std::string list;
     for (const char* a : allowed) {
@@ -156,7 +190,7 @@ std::string Reader::choice(const std::string& key, const std::string& def,
 Reader Reader::section(const std::string& key, std::optional<std::string> file) {
     YAML::Node n = child(key);
     if (n && !n.IsNull() && !n.IsMap()) fail(key, "expected a mapping of keys");
-    return Reader(n && n.IsMap() ? n : YAML::Node(YAML::NodeType::Map), file.value_or(file_), full(key));
+    return Reader(n && n.IsMap() ? n : YAML::Node(YAML::NodeType::Map), file.value_or(file_), full(key), origins_);
 }
 
 std::vector<Reader> Reader::list(const std::string& key) {
@@ -165,7 +199,7 @@ std::vector<Reader> Reader::list(const std::string& key) {
     if (!n || n.IsNull()) return out;
     if (!n.IsSequence()) fail(key, "expected a list");
     for (std::size_t i = 0; i < n.size(); ++i)
-        out.emplace_back(n[i], file_, full(key) + "[" + std::to_string(i) + "]");
+        out.emplace_back(n[i], file_, full(key) + "[" + std::to_string(i) + "]", origins_);
     return out;
 }
 
@@ -201,56 +235,68 @@ void Reader::finish() const {
             const std::size_t d = distance(k, cand);
             if (d < bestd) bestd = d, best = cand;
         }
-        std::string msg = location(kv.first) + full(k) + ": unknown key";
+        std::string msg = location(kv.first, full(k)) + full(k) + ": unknown key";
         if (!best.empty()) msg += " (did you mean '" + best + "'?)";
         msg += "; allowed here: " + (allowed.empty() ? std::string("none") : allowed);
         throw ConfigError(msg);
     }
 }
 
-YAML::Node load_file(const std::string& path) {
-    try {
-        return YAML::LoadFile(path);
-    } catch (const YAML::BadFile&) {
-        throw ConfigError(path + ": cannot open file");
-    } catch (const YAML::ParserException& e) {
-        throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                          ": YAML syntax error: " + e.msg);
-    }
-}
-
 namespace {
 // A value parsed from the command line carries marks of its own string; rebuild it
-// without marks so that errors say "(--set)" instead of a bogus file position.
-YAML::Node unmarked(const YAML::Node& n) {
+// without marks so that errors say "(--set)" instead of a bogus file position. A value
+// may alias itself (`&a [*a]`): the depth bound turns that cycle into an error.
+YAML::Node unmarked(const YAML::Node& n, int depth, const std::string& what) {
+    if (depth > kMaxNesting)
+        throw ConfigError(what + ": nested deeper than " + std::to_string(kMaxNesting) +
+                          " levels (or an alias that contains itself)");
     if (n.IsScalar()) return YAML::Node(n.Scalar());
     if (n.IsSequence()) {
         YAML::Node out(YAML::NodeType::Sequence);
-        for (const auto& e : n) out.push_back(unmarked(e));
+        for (const auto& e : n) out.push_back(unmarked(e, depth + 1, what));
         return out;
     }
     if (n.IsMap()) {
         YAML::Node out(YAML::NodeType::Map);
-        for (const auto& kv : n) out[kv.first.Scalar()] = unmarked(kv.second);
+        for (const auto& kv : n) out[kv.first.Scalar()] = unmarked(kv.second, depth + 1, what);
         return out;
     }
     return YAML::Node();
 }
+
+// A dotted path of non-empty components ("gains.lambda"); anything else names the key.
+std::vector<std::string> key_parts(const std::string& key) {
+    std::vector<std::string> parts;
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t dot = key.find('.', start);
+        parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+        if (parts.back().empty())
+            throw ConfigError("--set '" + key + "': empty key component; expected a dotted path like gains.lambda");
+        if (dot == std::string::npos) return parts;
+        start = dot + 1;
+    }
+}
 }  // namespace
+
+YAML::Node parse_value(const std::string& text, const std::string& what) {
+    YAML::Node parsed;
+    try {
+        parsed = YAML::Load(text);
+    } catch (const YAML::DeepRecursion& e) {
+        throw ConfigError(what + ": cannot parse the value: nested too deeply (depth " + std::to_string(e.depth()) + ")");
+    } catch (const YAML::Exception& e) {
+        throw ConfigError(what + ": cannot parse the value: " + e.msg);
+    }
+    return unmarked(parsed, 0, what);
+}
 
 void apply_overrides(YAML::Node& root, const std::vector<Override>& sets) {
     for (const auto& o : sets) {
-        YAML::Node value;
-        try {
-            value = unmarked(YAML::Load(o.value));
-        } catch (const YAML::Exception& e) {
-            throw ConfigError("--set " + o.key + "=" + o.value + ": cannot parse the value: " + e.msg);
-        }
+        const std::vector<std::string> parts = key_parts(o.key);
+        const YAML::Node value = parse_value(o.value, "--set " + o.key + "=" + o.value);
+        if (!root.IsMap()) throw ConfigError("--set " + o.key + ": the top level is not a mapping of keys");
         // Walk the dotted path with fresh handles: assigning to a yaml-cpp Node rebinds it.
-        std::vector<std::string> parts;
-        std::string part;
-        std::istringstream in(o.key);
-        while (std::getline(in, part, '.')) parts.push_back(part);
         std::vector<YAML::Node> chain{root};
         for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
             YAML::Node next = chain.back()[parts[i]];

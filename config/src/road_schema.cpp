@@ -1,4 +1,5 @@
 #include <filesystem>
+#include <string_view>
 
 #include "schema.hpp"
 
@@ -28,18 +29,31 @@ void read_road(Reader& r, RoadSpec& road, const std::string& base_dir) {
         if (road.csv.empty()) r.fail("file", "a csv road needs a file of t,zr rows");
         // Relative to the scenario file, so a scenario and its road travel together.
         std::filesystem::path p(road.csv);
-        if (p.is_relative() && !base_dir.empty() && !std::filesystem::exists(p))
+        if (p.is_relative() && !base_dir.empty() && !path_exists(p))
             road.csv = (std::filesystem::path(base_dir) / p).string();
     }
     r.finish();
 }
 
+namespace {
+// The kinds as drivers/ spells them: one spelling. (A list written here had `nan` where
+// drivers says `nan_code`, and `kind: nan` silently became `stuck`.)
+std::vector<const char*> fault_kind_names() {
+    std::vector<const char*> out;
+    for (int i = 0; i < 256; ++i) {
+        const char* n = drivers::to_string(static_cast<drivers::Fault::Kind>(i));
+        if (std::string_view(n) == "unknown") break;
+        out.push_back(n);
+    }
+    return out;
+}
+}  // namespace
+
 void read_faults(Reader& parent, const std::string& key, std::vector<drivers::Fault>& out) {
+    static const std::vector<const char*> kinds = fault_kind_names();
     for (Reader& f : parent.list(key)) {
         drivers::Fault fault{};
-        const std::string kind = f.choice("kind", "stuck",
-                                          {"stuck", "nan", "out_of_range", "read_error", "counter_jump",
-                                           "counter_wrap", "noise_burst", "valve_stuck", "late_tick"});
+        const std::string kind = f.choice("kind", "stuck", kinds);
         drivers::parse_fault_kind(kind.c_str(), fault.kind);
         const std::string sig = f.choice("signal", "accel", {"chassis", "wheel", "road", "accel"});
         drivers::parse_signal(sig.c_str(), fault.signal);
@@ -56,12 +70,14 @@ void read_faults(Reader& parent, const std::string& key, std::vector<drivers::Fa
 namespace suspd::config {
 
 std::unique_ptr<sim::Road> make_road(const RoadSpec& r) {
-    if (r.type == "sine") return sim::make_sine_road(r.sine);
-    if (r.type == "bump") return sim::make_bump_road(r.bump);
-    if (r.type == "iso8608") return sim::make_iso8608_road(r.iso);
+    // Only a regular file: a FIFO would block the run, a directory fails mid-read.
+    if (r.type == "csv") detail::check_regular_file(r.csv);
     try {
+        if (r.type == "sine") return sim::make_sine_road(r.sine);
+        if (r.type == "bump") return sim::make_bump_road(r.bump);
+        if (r.type == "iso8608") return sim::make_iso8608_road(r.iso);
         return sim::load_csv_road(r.csv);
-    } catch (const std::runtime_error& e) {
+    } catch (const std::exception& e) {
         throw ConfigError(e.what());
     }
 }

@@ -19,7 +19,7 @@ fs::path scenario_dir() {
     if (const char* env = std::getenv("SUSPD_CONFIG_DIR"); env != nullptr && *env != '\0')
         return fs::path(env) / "scenarios";
     const fs::path built = fs::path(SUSPD_CONFIG_DIR) / "scenarios";
-    if (fs::exists(built)) return built;
+    if (detail::path_exists(built)) return built;
     return fs::path(SUSPD_INSTALLED_CONFIG_DIR) / "scenarios";
 }
 }  // namespace
@@ -27,19 +27,19 @@ fs::path scenario_dir() {
 std::vector<std::string> scenario_names() {
     std::vector<std::string> out;
     std::error_code ec;
-    for (const auto& e : fs::directory_iterator(scenario_dir(), ec))
-        if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+    for (fs::directory_iterator it(scenario_dir(), ec), end; !ec && it != end; it.increment(ec))
+        if (it->path().extension() == ".yaml") out.push_back(it->path().stem().string());
     std::sort(out.begin(), out.end());
     return out;
 }
 
 std::string resolve_scenario(const std::string& name_or_file) {
     if (name_or_file.find('/') != std::string::npos || fs::path(name_or_file).extension() == ".yaml") {
-        if (!fs::exists(name_or_file)) throw ConfigError(name_or_file + ": no such scenario file");
+        if (!detail::path_exists(name_or_file)) throw ConfigError(name_or_file + ": no such scenario file");
         return name_or_file;
     }
     const fs::path p = scenario_dir() / (name_or_file + ".yaml");
-    if (fs::exists(p)) return p.string();
+    if (detail::path_exists(p)) return p.string();
     std::string known;
     for (const auto& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
     throw ConfigError("unknown scenario '" + name_or_file + "'; known: " + known +
@@ -57,21 +57,25 @@ control::DesignModel design_model(const sim::PlantParams& p) {
 }
 
 control::Gains load_gains_file(const std::string& path, const std::vector<Override>& sets) {
-    YAML::Node root = detail::load_file(path);
-    if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-    detail::apply_overrides(root, sets);
-    Reader r(root, path, "");
-    control::Gains g;
-    detail::read_gains(r, g);
-    r.finish();
-    return g;
+    return detail::guarded_load(path, [&] {
+        YAML::Node root = detail::load_file(path);
+        if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+        Reader r(root, path, "");
+        detail::apply_overrides(root, sets);
+        control::Gains g;
+        detail::read_gains(r, g);
+        r.finish();
+        return g;
+    });
 }
 
-Scenario load_scenario(const std::string& name_or_file, const ScenarioOptions& opt) {
+namespace {
+Scenario load(const std::string& name_or_file, const ScenarioOptions& opt) {
     Scenario sc;
     sc.file = resolve_scenario(name_or_file);
     YAML::Node root = detail::load_file(sc.file);
     if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    (void)Reader(root, sc.file, "");  // the top level must be a mapping: file:line:col otherwise
     std::string gains_src = sc.file;
     if (!opt.gains_file.empty()) {
         // The gains file replaces the scenario's gains section; errors name the gains file.
@@ -128,6 +132,11 @@ Scenario load_scenario(const std::string& name_or_file, const ScenarioOptions& o
     detail::read_faults(top, "faults", sc.faults);
     top.finish();
     return sc;
+}
+}  // namespace
+
+Scenario load_scenario(const std::string& name_or_file, const ScenarioOptions& opt) {
+    return detail::guarded_load(name_or_file, [&] { return load(name_or_file, opt); });
 }
 
 }  // namespace suspd::config

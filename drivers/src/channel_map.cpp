@@ -26,17 +26,20 @@ std::string check_counter(const char* name, const CounterInput& c, int counters)
     if (c.counter < 0 || c.counter >= counters)
         return who + ": counter " + num(c.counter) + " does not exist (the card has counters 0.." +
                num(counters - 1) + ")";
-    const std::array<std::pair<const char*, int>, 3> pins{{{"A", c.pfi_a}, {"B", c.pfi_b}, {"Z", c.pfi_z}}};
+    if (c.pfi_z >= 0)
+        return who + ": pfi_z " + num(c.pfi_z) + " wires an index (Z) input, which reloads the count on every "
+               "index pulse; a multi-turn cable-encoder drum fires Z once per turn, so the position would jump "
+               "back every turn: set pfi_z to -1 (no index)";
+    if (c.pfi_z != -1) return who + ": pfi_z " + num(c.pfi_z) + " is not -1 (no index)";
+    const std::array<std::pair<const char*, int>, 2> pins{{{"A", c.pfi_a}, {"B", c.pfi_b}}};
     for (const auto& [phase, pin] : pins) {
-        const bool optional = phase[0] == 'Z';
-        if (optional && pin == -1) continue;
         if (pin < 0 || pin >= kPfiPins)
             return who + ": PFI" + num(pin) + " for phase " + phase + " does not exist (PFI 0.." +
-                   num(kPfiPins - 1) + (optional ? ", or -1 for no index)" : ")");
+                   num(kPfiPins - 1) + ")";
     }
-    if (c.pfi_a == c.pfi_b || c.pfi_a == c.pfi_z || c.pfi_b == c.pfi_z)
-        return who + ": phases A, B and Z need distinct PFI pins (got A=PFI" + num(c.pfi_a) +
-               ", B=PFI" + num(c.pfi_b) + ", Z=" + (c.pfi_z < 0 ? std::string("none") : "PFI" + num(c.pfi_z)) + ")";
+    if (c.pfi_a == c.pfi_b)
+        return who + ": phases A and B need distinct PFI pins (got A=PFI" + num(c.pfi_a) + ", B=PFI" +
+               num(c.pfi_b) + ")";
     if (!(std::isfinite(c.m_per_count) && c.m_per_count > 0.0))
         return who + ": m_per_count must be a positive number of metres per count (got " +
                num(c.m_per_count) + ")";
@@ -51,6 +54,9 @@ std::string check_analog(const char* name, const AnalogInput& a, int ai_channels
         return who + ": AI channel " + num(a.channel) + " does not exist (the card has AI 0.." +
                num(ai_channels - 1) + ")";
     if (a.range < 0) return who + ": AI range " + num(a.range) + " is not a range index (0 = +-10 V)";
+    if (a.aref == Aref::Other)
+        return who + ": aref 'other' (AREF_OTHER) selects the card's internal calibration source on M-series "
+               "boards, not the AI pin: use diff, ground or common";
     if (a.aref == Aref::Diff) {
         // M-series: AI n pairs with AI n+8 within each bank of 16 (COMEDI.md).
         if (a.channel % 16 >= 8 || a.channel + 8 >= ai_channels)
@@ -92,8 +98,7 @@ std::string check_channel_map(const ChannelMap& m, int counters, int ai_channels
                        " is already used by the " + counter_owner[k] + " position (duplicate counter)";
             counter_owner[k] = to_string(s);
         }
-        for (int pin : {p.counter.pfi_a, p.counter.pfi_b, p.counter.pfi_z}) {
-            if (pin < 0) continue;
+        for (int pin : {p.counter.pfi_a, p.counter.pfi_b}) {
             const auto u = static_cast<std::size_t>(pin);
             if (pin_owner[u] != nullptr)
                 return std::string(to_string(s)) + " position: PFI" + num(pin) +

@@ -35,6 +35,8 @@ int r_find_subdevice(ComediHandle h, int type, unsigned start) {
 int r_n_channels(ComediHandle h, unsigned sub) { return comedi_get_n_channels(dev(h), sub); }
 int r_n_ranges(ComediHandle h, unsigned sub, unsigned chan) { return comedi_get_n_ranges(dev(h), sub, chan); }
 lsampl_t r_maxdata(ComediHandle h, unsigned sub, unsigned chan) { return comedi_get_maxdata(dev(h), sub, chan); }
+int r_lock(ComediHandle h, unsigned sub) { return comedi_lock(dev(h), sub); }
+int r_unlock(ComediHandle h, unsigned sub) { return comedi_unlock(dev(h), sub); }
 int r_reset(ComediHandle h, unsigned sub) { return comedi_reset(dev(h), sub); }
 int r_data_write(ComediHandle h, unsigned sub, unsigned chan, unsigned range, unsigned aref, lsampl_t data) {
     return comedi_data_write(dev(h), sub, chan, range, aref, data);
@@ -84,6 +86,8 @@ ComediApi real_comedi_api() noexcept {
     a.get_n_channels = r_n_channels;
     a.get_n_ranges = r_n_ranges;
     a.get_maxdata = r_maxdata;
+    a.lock = r_lock;
+    a.unlock = r_unlock;
     a.reset = r_reset;
     a.data_write = r_data_write;
     a.set_gate_source = r_gate;

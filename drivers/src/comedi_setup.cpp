@@ -1,8 +1,7 @@
 // ComediDaq set-up (non-real-time): subdevices, ranges, calibration, counters, the tick's list.
-#include <cstdlib>
-#include <cstring>
 #include <string>
 
+#include "comedi_common.hpp"
 #include "suspd/drivers/ai_layout.hpp"
 #include "suspd/drivers/comedi_daq.hpp"
 
@@ -21,14 +20,7 @@ unsigned aref_bits(Aref a) noexcept {
     return AREF_GROUND;
 }
 
-// Releases a parsed calibration on every path out of load_calibration().
-struct CalibrationGuard {
-    const ComediApi& api;
-    ComediCalibration* cal;
-    ~CalibrationGuard() {
-        if (cal != nullptr) api.cleanup_calibration(cal);
-    }
-};
+constexpr int kPfiChannels = 16;  // the M-series PFI subdevice: a DIO subdevice of 16 channels
 
 }  // namespace
 
@@ -71,6 +63,33 @@ void ComediDaq::find_subdevices(ComediHandle h, const ChannelMap& map) {
                            ", " + to_string(s) + " encoder) has " + str(n) +
                            " channels, not the 3 of an NI general-purpose counter: is this an M-series board?");
     }
+
+    // The PFI pins the encoders come in on: the DIO subdevice with 16 channels (7 on the 6229;
+    // subdevice 2 is the 32-line DIO port).
+    pfi_sub_ = -1;
+    if (!map.lock_subdevices) return;  // only looked up to be locked
+    for (int s = api_.find_subdevice_by_type(h, COMEDI_SUBD_DIO, 0); s >= 0 && pfi_sub_ < 0;
+         s = api_.find_subdevice_by_type(h, COMEDI_SUBD_DIO, static_cast<unsigned>(s + 1)))
+        if (api_.get_n_channels(h, static_cast<unsigned>(s)) == kPfiChannels) pfi_sub_ = s;
+    if (pfi_sub_ < 0)
+        warnings_.push_back(where + " has no PFI subdevice (a DIO subdevice of 16 channels): the encoder pins "
+                                    "are not locked against other processes");
+}
+
+void ComediDaq::lock_subdevices(ComediHandle h, const ChannelMap& map) {
+    if (!map.lock_subdevices) {
+        warnings_.push_back("subdevice locks are off (lock_subdevices false) on " + device_ +
+                            ": another process can reset the counters or write the valve while this one runs, "
+                            "and a second suspd is not refused. Only for a loopback test rig");
+        return;
+    }
+    // comedi_lock makes each subdevice exclusive to this open file: a second suspd (or a manual
+    // safe-output) gets EBUSY here, before it could reset a counter or write the valve.
+    for (int s : {ai_sub_, ao_sub_, counter_sub_[0], counter_sub_[1], pfi_sub_}) {
+        if (s < 0) continue;
+        if (api_.lock(h, static_cast<unsigned>(s)) < 0) throw DaqError(detail::lock_error(device_, s, api_.last_errno()));
+        locked_.push_back(s);
+    }
 }
 
 void ComediDaq::check_ranges(ComediHandle h, const ChannelMap& map) {
@@ -96,48 +115,34 @@ void ComediDaq::check_ranges(ComediHandle h, const ChannelMap& map) {
 }
 
 void ComediDaq::load_calibration(ComediHandle h, const ChannelMap& map) {
-    std::string path = map.calibration_file;
-    if (path.empty()) {
-        char* p = api_.get_default_calibration_path(h);
-        if (p != nullptr) path = p;
-        std::free(p);
-    }
-    CalibrationGuard cal{api_, path.empty() ? nullptr : api_.parse_calibration_file(path.c_str())};
-    if (cal.cal == nullptr)
-        warnings_.push_back("no soft calibration for " + map.device + " (cannot read '" + path +
-                            "'): using the nominal conversion, which carries gain errors of a few percent. "
-                            "Run `sudo comedi_soft_calibrate -f " + map.device + "` once to create it");
-
-    auto converter = [&](unsigned sub, const AnalogInput* a, ComediDirection dir, const std::string& what, Poly& out) {
-        const auto chan = static_cast<unsigned>(a != nullptr ? a->channel : map.valve.channel);
-        const auto range = static_cast<unsigned>(a != nullptr ? a->range : map.valve.range);
-        if (cal.cal != nullptr && api_.get_softcal_converter(sub, chan, range, dir, cal.cal, &out) == 0) return;
-        if (cal.cal != nullptr)
-            warnings_.push_back("calibration file '" + path + "' has no entry for " + what +
-                                ": using its nominal conversion; re-run `comedi_soft_calibrate -f " + map.device + "`");
-        if (api_.get_hardcal_converter(h, sub, chan, range, dir, &out) != 0)
+    detail::CalibrationLookup cal(api_, h, map.device, map.calibration_file, warnings_);
+    auto converter = [&](unsigned sub, unsigned chan, unsigned range, ComediDirection dir, const std::string& what,
+                         Poly& out) {
+        if (!cal.converter(sub, chan, range, dir, what, out))
             throw DaqError("no conversion polynomial for " + what + " of board '" + board_ + "' (neither soft nor hard "
-                           "calibration): run `comedi_soft_calibrate -f " + map.device + "`");
+                           "calibration). To calibrate: " + detail::soft_calibrate_advice(map.device));
     };
     for (int i = 0; i < slots_.count; ++i) {
         const auto u = static_cast<std::size_t>(i);
         const AnalogInput* a = analog_input(map, slots_.signal[u]);
-        converter(static_cast<unsigned>(ai_sub_), a, ComediDirection::ToPhysical,
+        converter(static_cast<unsigned>(ai_sub_), static_cast<unsigned>(a->channel), static_cast<unsigned>(a->range),
+                  ComediDirection::ToPhysical,
                   std::string("AI channel ") + str(a->channel) + " range " + str(a->range) + " (" +
                       to_string(slots_.signal[u]) + ")",
                   slots_.to_volts[u]);
     }
-    converter(static_cast<unsigned>(ao_sub_), nullptr, ComediDirection::FromPhysical,
+    converter(static_cast<unsigned>(ao_sub_), static_cast<unsigned>(map.valve.channel),
+              static_cast<unsigned>(map.valve.range), ComediDirection::FromPhysical,
               "AO channel " + str(map.valve.channel) + " range " + str(map.valve.range) + " (valve)", ao_poly_);
 }
 
-void ComediDaq::configure_counter(ComediHandle h, int counter, const char* signal, int pfi_a, int pfi_b, int pfi_z) {
+void ComediDaq::configure_counter(ComediHandle h, int counter, const char* signal, int pfi_a, int pfi_b) {
     const auto sub = static_cast<unsigned>(counter_sub_[static_cast<std::size_t>(counter)]);
     auto check = [&](int r, const char* call) {
         if (r < 0) {
             const int err = api_.last_errno();
             throw DaqError("configuring counter " + str(counter) + " (subdevice " + str(static_cast<int>(sub)) + ") for the " +
-                           signal + " encoder: " + call + " failed: " + (err != 0 ? std::strerror(err) : "unknown error") +
+                           signal + " encoder: " + call + " failed: " + detail::errno_text(err) +
                            ". Is the ni_tio module loaded, and is the board an M-series?");
         }
     };
@@ -151,11 +156,10 @@ void ComediDaq::configure_counter(ComediHandle h, int counter, const char* signa
     const auto pfi = [](int pin) { return static_cast<unsigned>(NI_GPCT_PFI_OTHER_SELECT(pin)); };
     check(api_.set_other_source(h, sub, 0, NI_GPCT_SOURCE_ENCODER_A, pfi(pfi_a)), "comedi_set_other_source(A)");
     check(api_.set_other_source(h, sub, 0, NI_GPCT_SOURCE_ENCODER_B, pfi(pfi_b)), "comedi_set_other_source(B)");
-    check(api_.set_other_source(h, sub, 0, NI_GPCT_SOURCE_ENCODER_Z,
-                                pfi_z < 0 ? static_cast<unsigned>(NI_GPCT_DISABLED_OTHER_SELECT) : pfi(pfi_z)),
+    // No index: with INDEX_ENABLE every Z pulse reloads the count (once per drum turn).
+    check(api_.set_other_source(h, sub, 0, NI_GPCT_SOURCE_ENCODER_Z, NI_GPCT_DISABLED_OTHER_SELECT),
           "comedi_set_other_source(Z)");
-    unsigned mode = NI_GPCT_COUNTING_MODE_QUADRATURE_X4_BITS | NI_GPCT_COUNTING_DIRECTION_HW_UP_DOWN_BITS;  // 0x2030000
-    if (pfi_z >= 0) mode |= NI_GPCT_INDEX_ENABLE_BIT | NI_GPCT_INDEX_PHASE_HIGH_A_HIGH_B_BITS;
+    const unsigned mode = NI_GPCT_COUNTING_MODE_QUADRATURE_X4_BITS | NI_GPCT_COUNTING_DIRECTION_HW_UP_DOWN_BITS;  // 0x2030000
     check(api_.set_counter_mode(h, sub, 0, mode), "comedi_set_counter_mode");
     check(api_.arm(h, sub, NI_GPCT_ARM_IMMEDIATE), "comedi_arm");
 }

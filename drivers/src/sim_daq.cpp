@@ -2,6 +2,8 @@
 // of plant per read, scripted faults.
 #include "suspd/drivers/sim_daq.hpp"
 
+#include <csignal>
+
 #include <cerrno>
 #include <cmath>
 #include <ctime>
@@ -101,10 +103,7 @@ void SimDaq::open(const ChannelMap& map) {
     plant_ok_ = true;
     bad_state_ = nullptr;
 
-    v_min_ = map.valve.v_min;
-    v_max_ = map.valve.v_max;
-    safe_v_ = map.valve.safe_v;
-    max_step_ = map.valve.slew_v_per_s > 0.0 ? map.valve.slew_v_per_s / cfg_.control_rate_hz : 0.0;
+    valve_stage_ = ValveStage(map.valve, cfg_.control_rate_hz);
     valve_ = plant_.state().uv;
     open_ = true;
     (void)safe();  // as the card does at the end of open()
@@ -185,6 +184,7 @@ Status SimDaq::read(RawInputs& out) noexcept {
             fault_state_[i].fired = true;
             if (sleeper_ != nullptr) sleeper_(sleeper_ctx_, f.magnitude);  // the only blocking call
         }
+        if (f.kind == Fault::Kind::Crash) ::raise(SIGSEGV);  // as a wild pointer in the loop would
     }
 
     // Sample every sensor every tick (the accelerometer's filter and noise run on whatever
@@ -231,25 +231,20 @@ bool SimDaq::valve_stuck(double t) const noexcept {
 
 void SimDaq::drive(double volts) noexcept {
     // Through the DAC: the plant sees the quantised voltage, as the regulator would.
-    last_v_ = dac_.volts(dac_.code(volts));
-    if (!valve_stuck(plant_.time())) valve_ = last_v_;
+    const double q = dac_.volts(dac_.code(volts));
+    valve_stage_.written(q);
+    if (!valve_stuck(plant_.time())) valve_ = q;
 }
 
 Status SimDaq::write(double valve_volts) noexcept {
     if (!open_) return Status::NotOpen;
-    if (!std::isfinite(valve_volts)) return safe();
-    double v = valve_volts < v_min_ ? v_min_ : (valve_volts > v_max_ ? v_max_ : valve_volts);
-    if (max_step_ > 0.0) {
-        if (v > last_v_ + max_step_) v = last_v_ + max_step_;
-        if (v < last_v_ - max_step_) v = last_v_ - max_step_;
-    }
-    drive(v);
+    drive(valve_stage_.command(valve_volts));  // non-finite -> the safe voltage
     return Status::Ok;
 }
 
 Status SimDaq::safe() noexcept {
     if (!open_) return Status::NotOpen;
-    drive(safe_v_);
+    drive(valve_stage_.safe());
     return Status::Ok;
 }
 

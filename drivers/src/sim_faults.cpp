@@ -16,7 +16,7 @@ constexpr KindName kKinds[] = {
     {Fault::Kind::OutOfRange, "out_of_range"}, {Fault::Kind::ReadError, "read_error"},
     {Fault::Kind::CounterJump, "counter_jump"}, {Fault::Kind::CounterWrap, "counter_wrap"},
     {Fault::Kind::NoiseBurst, "noise_burst"}, {Fault::Kind::ValveStuck, "valve_stuck"},
-    {Fault::Kind::LateTick, "late_tick"},
+    {Fault::Kind::LateTick, "late_tick"},     {Fault::Kind::Crash, "crash"},
 };
 
 }  // namespace
@@ -51,7 +51,8 @@ bool fault_uses_signal(Fault::Kind k) noexcept {
     switch (k) {
         case Fault::Kind::ReadError:
         case Fault::Kind::ValveStuck:
-        case Fault::Kind::LateTick: return false;
+        case Fault::Kind::LateTick:
+        case Fault::Kind::Crash: return false;
         default: return true;
     }
 }

@@ -1,5 +1,5 @@
 suspd_test(test_closed_loop SOURCES test_paper_results.cpp test_determinism.cpp test_no_alloc_tick.cpp
-           LIBS suspd_daemon LABELS closed_loop)
+           LIBS suspd_offline LABELS closed_loop)
 
 # The command line as users meet it: exit codes and messages of `suspd sim`.
 set(SUSPD $<TARGET_FILE:suspd>)
@@ -15,7 +15,7 @@ set(EXPECT2 ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
 suspd_cli_test(unknown_scenario "exit=2 .*unknown scenario 'nope'; known: .*paper-bump" ${EXPECT2} ${SUSPD} sim --scenario nope)
 suspd_cli_test(unknown_key "exit=2 .*\\(--set\\) gains.lamda: unknown key \\(did you mean 'lambda'\\?\\)"
                ${EXPECT2} ${SUSPD} sim --set gains.lamda=3)
-suspd_cli_test(bad_range "exit=2 .*gains.lambda: -2 is out of range; allowed > 0 1/s" ${EXPECT2} ${SUSPD} sim --set gains.lambda=-2)
+suspd_cli_test(bad_range "exit=2 .*gains.lambda: -2 is out of range; allowed \\(0, 200\\] 1/s" ${EXPECT2} ${SUSPD} sim --set gains.lambda=-2)
 suspd_cli_test(unknown_controller "exit=2 .*'pid' is not a controller; allowed: passive, smc, smc-ndob"
                ${EXPECT2} ${SUSPD} sim --controller passive,pid)
 suspd_cli_test(bad_csv "exit=2 .*bad-road.csv:4: " ${EXPECT2} ${SUSPD} sim --road-csv ${DATA}/bad-road.csv)

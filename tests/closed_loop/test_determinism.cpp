@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "suspd/config/scenario.hpp"
-#include "suspd/daemon/sim_run.hpp"
+#include "suspd/offline/sim_run.hpp"
 
 using namespace suspd;
 

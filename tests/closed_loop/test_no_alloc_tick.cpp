@@ -4,9 +4,10 @@
 
 #include "no_alloc.hpp"
 #include "suspd/config/scenario.hpp"
+#include "suspd/config/sim_bench.hpp"
 #include "suspd/control/metrics.hpp"
-#include "suspd/daemon/sim_run.hpp"
-#include "suspd/daemon/pipeline.hpp"
+#include "suspd/offline/sim_run.hpp"
+#include "suspd/realtime/pipeline.hpp"
 
 using namespace suspd;
 
@@ -15,14 +16,12 @@ TEST_CASE("thousands of pipeline ticks on the simulated bench allocate nothing")
     config::ScenarioOptions o;
     o.sets = {{"sensors.level", "bench"}};
     const config::Scenario sc = config::load_scenario("paper-bump", o);
-    drivers::SimDaq daq(daemon::sim_daq_config(sc, sc.control_rate_hz), config::make_road(sc.road));
-    const auto map = daemon::sim_channel_map(sc);
+    drivers::SimDaq daq(config::sim_daq_config(sc, sc.control_rate_hz), config::make_road(sc.road));
+    const auto map = config::sim_channel_map(sc);
     daq.open(map);
-    daemon::PipelineSpec spec;  // supervisor fully enabled: its checks run too
-    spec.rate_hz = sc.control_rate_hz;
-    spec.estimator = sc.estimator;
-    spec.model = config::design_model(sc.plant);
-    spec.gains = sc.gains;
+    daemon::PipelineSpec spec = daemon::pipeline_spec(sc, control::ControllerKind::SmcNdob);
+    spec.zero = true;                            // zeroing runs too
+    spec.supervisor = config::SupervisorLimits{};  // supervisor fully enabled: its checks run too
     daemon::Pipeline pipe(daq, map, spec);
     daemon::Tick& tick = pipe.tick();
     control::Controller* ctrl = pipe.controller(control::ControllerKind::SmcNdob);

@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "suspd/config/scenario.hpp"
-#include "suspd/daemon/sim_run.hpp"
+#include "suspd/offline/sim_run.hpp"
 
 using namespace suspd;
 using control::ControllerKind;

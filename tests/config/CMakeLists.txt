@@ -1,1 +1,10 @@
-suspd_test(test_config SOURCES test_config_errors.cpp test_scenarios.cpp LIBS suspd_config LABELS unit)
+suspd_test(test_config
+  SOURCES
+    test_config_errors.cpp
+    test_scenarios.cpp
+    test_gains_schema.cpp
+    test_extends.cpp
+    test_loader_robustness.cpp
+    test_sim_bench.cpp
+  LIBS suspd_config
+  LABELS unit)

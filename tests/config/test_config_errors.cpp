@@ -42,7 +42,7 @@ TEST_CASE("an unknown key names file:line:col and suggests the near miss") {
 TEST_CASE("a value out of range names the key and the allowed range") {
     const auto f = write_tmp("range.yaml", "gains:\n  lambda: -1\n");
     CHECK(error_of([&] { load_scenario(f); }) ==
-          f + ":2:11: gains.lambda: -1 is out of range; allowed > 0 1/s");
+          f + ":2:11: gains.lambda: -1 is out of range; allowed (0, 200] 1/s");
 }
 
 TEST_CASE("a negative mass is refused") {
@@ -83,7 +83,7 @@ TEST_CASE("command-line overrides are validated like the file, and say so") {
     ScenarioOptions o;
     o.sets = {{"gains.eta", "0"}};
     CHECK(error_of([&] { load_scenario("paper-bump", o); }) ==
-          "(--set) gains.eta: 0 is out of range; allowed > 0 m/s^2");
+          "(--set) gains.eta: 0 is out of range; allowed (0, 200] m/s^2");
     o.sets = {{"gains.etaa", "3"}};
     CHECK_THAT(error_of([&] { load_scenario("paper-bump", o); }),
                Catch::Contains("(--set) gains.etaa: unknown key (did you mean 'eta'?)"));
@@ -94,8 +94,8 @@ TEST_CASE("a gains file's errors name the gains file") {
     const auto g = write_tmp("bad-gains.yaml", "lambda: 10\nv1: 0\n");
     ScenarioOptions o;
     o.gains_file = g;
-    CHECK(error_of([&] { load_scenario("paper-bump", o); }) == g + ":2:5: gains.v1: 0 is out of range; allowed > 0 1/s");
-    CHECK(error_of([&] { load_gains_file(g); }) == g + ":2:5: v1: 0 is out of range; allowed > 0 1/s");
+    CHECK(error_of([&] { load_scenario("paper-bump", o); }) == g + ":2:5: gains.v1: 0 is out of range; allowed (0, 1000] 1/s");
+    CHECK(error_of([&] { load_gains_file(g); }) == g + ":2:5: v1: 0 is out of range; allowed (0, 1000] 1/s");
 }
 
 TEST_CASE("a missing file says so") {

@@ -8,6 +8,7 @@ suspd_test(suspd_control_tests
     test_smc.cpp
     test_passive.cpp
     test_gains.cpp
+    test_gain_table.cpp
     test_estimator.cpp
     test_metrics.cpp
     test_no_alloc.cpp

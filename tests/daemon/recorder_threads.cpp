@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "suspd/daemon/recorder.hpp"
+#include "suspd/recording/recorder.hpp"
 #include "temp_file.hpp"
 
 using namespace suspd::daemon;

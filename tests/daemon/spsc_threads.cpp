@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <thread>
 
-#include "suspd/daemon/spsc_queue.hpp"
+#include "suspd/realtime/spsc_queue.hpp"
 
 namespace {
 // More than one word, so a slot published before it was fully written would show as

@@ -6,8 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "suspd/service/status_json.hpp"
+
 #include "no_alloc.hpp"
-#include "suspd/daemon/histogram.hpp"
+#include "suspd/realtime/histogram.hpp"
 
 using suspd::daemon::LatencyFigures;
 using suspd::daemon::LatencyHistogram;

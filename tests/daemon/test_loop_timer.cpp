@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "no_alloc.hpp"
-#include "suspd/daemon/loop_timer.hpp"
+#include "suspd/realtime/loop_timer.hpp"
 
 using suspd::daemon::Clock;
 using suspd::daemon::LoopTimer;

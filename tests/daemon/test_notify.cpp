@@ -11,7 +11,7 @@
 #include <string>
 
 #include "no_alloc.hpp"
-#include "suspd/daemon/notify.hpp"
+#include "suspd/service/notify.hpp"
 #include "temp_file.hpp"
 
 using namespace suspd::daemon;

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "no_alloc.hpp"
-#include "suspd/daemon/recorder.hpp"
+#include "suspd/recording/recorder.hpp"
 #include "temp_file.hpp"
 
 using namespace suspd::daemon;

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "suspd/daemon/recording.hpp"
+#include "suspd/recording/recording.hpp"
 #include "temp_file.hpp"
 
 using namespace suspd::daemon;
@@ -55,14 +55,10 @@ TickRecord make_tick(std::uint64_t i) {
     return r;
 }
 
-std::vector<unsigned char> slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
+std::vector<unsigned char> slurp(const std::string& path) { return suspd::test::read_bytes(path); }
 
 void dump(const std::string& path, const std::vector<unsigned char>& bytes, std::size_t n) {
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(n));
+    suspd::test::write_bytes(path, bytes, n);
 }
 
 // Writes ticks 0..n-1, block_ticks per block.
@@ -231,45 +227,53 @@ TEST_CASE("a file cut inside its header does not open", "[recording]") {
     REQUIRE(r.status().blocks == 0);
 }
 
-TEST_CASE("corruption stops the reader at the damaged block", "[recording]") {
+TEST_CASE("a damaged block costs only itself: the reader resyncs at the next block", "[recording][resync]") {
     TempFile f("full"), bad("bad");
     const std::string json = "{}";
     write_ticks(f.path, 24, 8, json);
     const auto bytes = slurp(f.path);
     const std::size_t b1 = header_bytes(json.size()) + kTickBlockBytes(8);  // second block's offset
 
+    std::vector<std::uint64_t> got;
     auto read_damaged = [&](std::size_t at, unsigned char x) {
         auto copy = bytes;
         copy[at] ^= x;
         dump(bad.path, copy, copy.size());
         RecordingReader r;
         REQUIRE(r.open(bad.path));
-        return r.for_each({}, {});
+        got.clear();
+        return r.for_each([&](const TickRecord& t) { got.push_back(t.tick); }, {});
     };
-    SECTION("a flipped payload bit") {
-        const ReadStatus st = read_damaged(b1 + 16 + 100, 0x01);
-        REQUIRE(st.blocks == 1);
-        REQUIRE(st.ticks == 8);
-        REQUIRE(st.tail == TailState::Corrupt);
-        REQUIRE(st.tail_offset == b1);
-        REQUIRE(st.message.find("CRC") != std::string::npos);
-    }
-    SECTION("a damaged stored CRC") {
-        const ReadStatus st = read_damaged(b1 + kTickBlockBytes(8) - 1, 0x80);
-        REQUIRE(st.blocks == 1);
-        REQUIRE(st.tail == TailState::Corrupt);
-        REQUIRE(st.message.find("CRC") != std::string::npos);
-    }
+    auto require_block1_lost = [&](const ReadStatus& st, const char* reason) {
+        REQUIRE(st.blocks == 2);
+        REQUIRE(st.ticks == 16);
+        REQUIRE(st.tail == TailState::Clean);  // the file itself ends well
+        REQUIRE(st.tail_offset == bytes.size());
+        REQUIRE(st.gaps.size() == 1);
+        REQUIRE(st.gaps[0].offset == b1);
+        REQUIRE(st.gaps[0].bytes == kTickBlockBytes(8));
+        REQUIRE(st.gap_bytes == kTickBlockBytes(8));
+        REQUIRE(st.gaps[0].reason.find(reason) != std::string::npos);
+        REQUIRE(got.size() == 16);
+        REQUIRE(got[7] == 7);
+        REQUIRE(got[8] == 16);  // ticks 8..15 (block 1) are gone, the rest are there
+    };
+    SECTION("a flipped payload bit") { require_block1_lost(read_damaged(b1 + 16 + 100, 0x01), "CRC"); }
+    SECTION("a damaged stored CRC") { require_block1_lost(read_damaged(b1 + kTickBlockBytes(8) - 1, 0x80), "CRC"); }
     SECTION("a damaged count (the CRC covers the block header too)") {
-        const ReadStatus st = read_damaged(b1 + 8, 0x01);  // count 8 -> 9, payload bytes unchanged
-        REQUIRE(st.blocks == 1);
-        REQUIRE(st.tail == TailState::Corrupt);
+        require_block1_lost(read_damaged(b1 + 8, 0x01), "length");  // count 8 -> 9, payload bytes unchanged
     }
-    SECTION("a damaged block magic") {
-        const ReadStatus st = read_damaged(b1, 0xFF);
-        REQUIRE(st.blocks == 1);
+    SECTION("a damaged block magic") { require_block1_lost(read_damaged(b1, 0xFF), "magic"); }
+    SECTION("a damaged last block: the tail is corrupt there") {
+        const std::size_t b2 = b1 + kTickBlockBytes(8);
+        const ReadStatus st = read_damaged(b2 + 40, 0x10);
+        REQUIRE(st.blocks == 2);
+        REQUIRE(st.ticks == 16);
+        REQUIRE(st.gaps.empty());
         REQUIRE(st.tail == TailState::Corrupt);
-        REQUIRE(st.message.find("magic") != std::string::npos);
+        REQUIRE(st.tail_offset == b2);
+        REQUIRE(st.message.find("CRC") != std::string::npos);
+        REQUIRE(st.message.find(std::to_string(b2)) != std::string::npos);
     }
     SECTION("a damaged header JSON") {
         auto copy = bytes;
@@ -344,12 +348,12 @@ TEST_CASE("export_csv writes named columns and one exact row per tick", "[record
     std::ostringstream out, ev;
     REQUIRE(export_csv(r, out, &ev) == 1);
     REQUIRE(r.status().tail == TailState::Clean);
-    REQUIRE(csv_columns().size() == 28);
+    REQUIRE(csv_columns().size() == 30);
     const std::string header =
         "tick,t_ns,counter0,counter1,ai0,ai1,ai2,ai3,x_chassis,x_wheel,x_road,acc,x1,x2,x3,x4,d1hat,d2hat,S,"
-        "u_cmd,u_out,latency_us,compute_us,state,controller,fault,daq_status,overruns\n";
+        "u_cmd,u_out,latency_us,compute_us,state,controller,fault,daq_status,overruns,saturated,missed\n";
     // state Armed = 1, fault Overruns = 7 (their enum values).
-    const std::string row = "7,7000000,0,0,0,0,512,0,0.1,0,0,0,0,0,0,0,0,0,0,0,-2.5,12.25,0,1,0,7,0,3\n";
+    const std::string row = "7,7000000,0,0,0,0,512,0,0.1,0,0,0,0,0,0,0,0,0,0,0,-2.5,12.25,0,1,0,7,0,3,0,0\n";
     REQUIRE(out.str() == header + row);
     REQUIRE(ev.str() == "tick,kind,text\n7,note,\"say \"\"hi\"\"\"\n");
 }

@@ -5,7 +5,7 @@
 #include <cerrno>
 #include <string>
 
-#include "suspd/daemon/rt_setup.hpp"
+#include "suspd/realtime/rt_setup.hpp"
 
 using namespace suspd::daemon;
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <thread>
 
-#include "suspd/daemon/signals.hpp"
+#include "suspd/service/signals.hpp"
 
 using namespace suspd::daemon;
 

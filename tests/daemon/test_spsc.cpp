@@ -2,8 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include "no_alloc.hpp"
-#include "suspd/daemon/spsc_queue.hpp"
-#include "suspd/daemon/tick_record.hpp"
+#include "suspd/realtime/spsc_queue.hpp"
+#include "suspd/realtime/tick_record.hpp"
 
 using suspd::daemon::SpscQueue;
 using suspd::daemon::TickRecord;

@@ -1,11 +1,12 @@
-# drivers/ tests: units and the channel map; the Comedi backend against a fake 6229; the sim backend.
+# drivers/ tests: units, the channel map and the valve stage; the Comedi backend and the safe
+# write against a fake 6229; the sim backend.
 suspd_test(drivers_units_test
-  SOURCES test_units.cpp test_channel_map.cpp
+  SOURCES test_units.cpp test_channel_map.cpp test_valve_stage.cpp
   LIBS suspd_drivers
   LABELS unit)
 
 suspd_test(drivers_comedi_test
-  SOURCES test_comedi_open.cpp test_comedi_tick.cpp fake_comedi.cpp
+  SOURCES test_comedi_open.cpp test_comedi_tick.cpp test_comedi_lock.cpp test_safe_write.cpp fake_comedi.cpp
   LIBS suspd_drivers
   LABELS unit)
 

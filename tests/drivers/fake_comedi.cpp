@@ -30,10 +30,14 @@ int fail(int err) noexcept {
     return -1;
 }
 
+// The kernel refuses an instruction on a subdevice another open file has locked.
+bool foreign_lock(unsigned s) noexcept { return s < g_fake.locked_other.size() && g_fake.locked_other[s]; }
+
 // A counter set-up call: fails when told to.
 int config_result(Fn fn, unsigned s) noexcept {
     const FakeSubdevice* d = sub(s);
     if (d == nullptr || d->type != COMEDI_SUBD_COUNTER) return fail(EINVAL);
+    if (foreign_lock(s)) return fail(EACCES);
     if (g_fake.fail_errno != 0 && g_fake.fail_fn == fn) return fail(g_fake.fail_errno);
     return 0;
 }
@@ -52,6 +56,24 @@ int f_close(ComediHandle h) {
     g_fake.record(Fn::Close, {});
     if (!valid(h)) return fail(EBADF);
     g_fake.is_open = false;
+    g_fake.locked = {};  // comedi_close releases this file's locks
+    return 0;
+}
+int f_lock(ComediHandle h, unsigned s) {
+    g_fake.record(Fn::Lock, {ll(s)});
+    if (!valid(h)) return fail(EBADF);
+    if (sub(s) == nullptr || s >= g_fake.locked.size()) return fail(EINVAL);
+    if (g_fake.locked[s] || g_fake.locked_other[s]) return fail(EBUSY);  // the kernel: busy or locked
+    if (g_fake.lock_errno != 0) return fail(g_fake.lock_errno);
+    g_fake.locked[s] = true;
+    return 0;
+}
+int f_unlock(ComediHandle h, unsigned s) {
+    g_fake.record(Fn::Unlock, {ll(s)});
+    if (!valid(h)) return fail(EBADF);
+    if (sub(s) == nullptr || s >= g_fake.locked.size()) return fail(EINVAL);
+    if (g_fake.locked_other[s]) return fail(EACCES);
+    g_fake.locked[s] = false;
     return 0;
 }
 int f_errno() { return g_fake.errno_value; }
@@ -90,6 +112,7 @@ int f_write(ComediHandle h, unsigned s, unsigned chan, unsigned range, unsigned 
     if (!valid(h)) return fail(EBADF);
     const FakeSubdevice* d = sub(s);
     if (d == nullptr || static_cast<int>(chan) >= d->n_channels || data > d->maxdata) return fail(EINVAL);
+    if (foreign_lock(s)) return fail(EACCES);
     if (static_cast<int>(s) == kAoSub && g_fake.write_errno != 0) return fail(g_fake.write_errno);
     if (d->type == COMEDI_SUBD_COUNTER) return config_result(Fn::DataWrite, s) < 0 ? -1 : 1;
     return 1;
@@ -121,6 +144,7 @@ int f_insnlist(ComediHandle h, comedi_insnlist* list) {
         const comedi_insn& in = list->insns[i];
         const FakeSubdevice* d = sub(in.subdev);
         if (in.insn != INSN_READ || d == nullptr || in.n != 1) return fail(EINVAL);
+        if (foreign_lock(in.subdev)) return fail(EACCES);
         const unsigned chan = CR_CHAN(in.chanspec);
         if (d->type == COMEDI_SUBD_AI && chan < g_fake.ai_code.size()) in.data[0] = g_fake.ai_code[chan];
         else if (d->type == COMEDI_SUBD_COUNTER && in.subdev >= 11 && in.subdev - 11 < g_fake.counter.size())
@@ -158,7 +182,7 @@ int f_softcal(unsigned s, unsigned chan, unsigned range, ComediDirection dir, co
 }
 int f_hardcal(ComediHandle h, unsigned s, unsigned chan, unsigned range, ComediDirection dir, Poly* out) {
     g_fake.record(Fn::Hardcal, {ll(s), ll(chan), ll(range), dir == ComediDirection::ToPhysical ? 0 : 1});
-    if (!valid(h)) return -1;
+    if (!valid(h) || g_fake.hardcal_fails) return -1;
     if (static_cast<int>(s) == kAiSub && dir == ComediDirection::ToPhysical) *out = g_fake.ai_hardcal;
     else if (static_cast<int>(s) == kAoSub && dir == ComediDirection::FromPhysical) *out = g_fake.ao_hardcal;
     else return -1;
@@ -192,8 +216,23 @@ const char* to_string(Fn f) noexcept {
         case Fn::Softcal: return "get_softcal_converter";
         case Fn::Hardcal: return "get_hardcal_converter";
         case Fn::CleanupCal: return "cleanup_calibration";
+        case Fn::Lock: return "lock";
+        case Fn::Unlock: return "unlock";
     }
     return "?";
+}
+
+bool is_instruction(Fn f) noexcept {
+    switch (f) {
+        case Fn::Reset:
+        case Fn::DataWrite:
+        case Fn::GateSource:
+        case Fn::OtherSource:
+        case Fn::CounterMode:
+        case Fn::Arm:
+        case Fn::InsnList: return true;
+        default: return false;
+    }
 }
 
 void FakeComedi::reset() {
@@ -252,6 +291,12 @@ std::vector<Call> FakeComedi::ao_writes() const {
     return out;
 }
 
+std::vector<Fn> FakeComedi::sequence() const {
+    std::vector<Fn> out;
+    for (const Call& c : log) out.push_back(c.fn);
+    return out;
+}
+
 FakeComedi& fake() { return g_fake; }
 
 drivers::ComediApi fake_comedi_api() noexcept {
@@ -264,6 +309,8 @@ drivers::ComediApi fake_comedi_api() noexcept {
     a.get_n_channels = f_nchan;
     a.get_n_ranges = f_nranges;
     a.get_maxdata = f_maxdata;
+    a.lock = f_lock;
+    a.unlock = f_unlock;
     a.reset = f_reset;
     a.data_write = f_write;
     a.set_gate_source = f_gate;

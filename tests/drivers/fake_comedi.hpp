@@ -15,7 +15,11 @@ namespace suspd::test {
 enum class Fn : std::uint8_t {
     Open, Close, BoardName, FindSubdevice, NChannels, NRanges, Maxdata, Reset, DataWrite, GateSource,
     OtherSource, CounterMode, Arm, InsnList, DefaultCalPath, ParseCal, Softcal, Hardcal, CleanupCal,
+    Lock, Unlock,
 };
+// The calls that send an instruction to the card (a write, a config insn, a read list):
+// everything but queries, calibration-file handling, locks, open and close.
+bool is_instruction(Fn f) noexcept;
 const char* to_string(Fn f) noexcept;
 
 // One recorded call: the function and its integer arguments in order (the handle omitted).
@@ -41,6 +45,7 @@ struct FakeComedi {
     // --- calibration ---
     bool have_calibration = true;  // false: comedi_parse_calibration_file returns NULL
     bool softcal_has_ao = true;    // false: the file lacks the AO channel
+    bool hardcal_fails = false;    // true: comedi_get_hardcal_converter fails too
     drivers::Poly ai_softcal{};    // the known cubic (raw -> V)
     drivers::Poly ao_softcal{};    // V -> raw
     drivers::Poly ai_hardcal{};    // nominal: -10 V + 20 V * raw / 65535
@@ -53,6 +58,11 @@ struct FakeComedi {
     int write_errno = 0;       // != 0: comedi_data_write on the AO subdevice fails
     Fn fail_fn = Fn::Open;     // with fail_errno != 0: this counter set-up call fails
     int fail_errno = 0;
+    int lock_errno = 0;        // != 0: comedi_lock fails with this errno
+
+    // --- locks (comedi_lock), per subdevice ---
+    std::array<bool, 16> locked{};        // by this (fake) open file; comedi_close releases them
+    std::array<bool, 16> locked_other{};  // by another process: lock -> EBUSY, instructions -> EACCES
 
     // --- what happened ---
     std::vector<Call> log;     // capacity reserved by reset(); never grows (no allocation in calls)
@@ -68,6 +78,8 @@ struct FakeComedi {
     std::vector<Call> calls(Fn fn) const;
     // data_write calls on the AO subdevice (1), in order.
     std::vector<Call> ao_writes() const;
+    // The calls' functions, in order.
+    std::vector<Fn> sequence() const;
 };
 
 FakeComedi& fake();

@@ -36,8 +36,8 @@ TEST_CASE("duplicate counters and PFI pins are refused", "[channel_map]") {
     CHECK_THAT(check_channel_map(m), Contains("PFI10 is already wired to the chassis encoder"));
 
     m = suspd::test::bench_map();
-    m.chassis.counter.pfi_z = 8;  // same pin as A
-    CHECK_THAT(check_channel_map(m), Contains("distinct PFI pins"));
+    m.chassis.counter.pfi_b = 8;  // same pin as A
+    CHECK_THAT(check_channel_map(m), Contains("phases A and B need distinct PFI pins"));
 
     m = suspd::test::bench_map();
     m.chassis.counter.pfi_a = 16;
@@ -59,13 +59,18 @@ TEST_CASE("counter scale and direction are checked", "[channel_map]") {
 
 TEST_CASE("duplicate AI channels are refused, differential pairs included", "[channel_map]") {
     ChannelMap m = suspd::test::bench_map();
-    m.road.analog.channel = 0;  // the accelerometer's
-    CHECK_THAT(check_channel_map(m), Contains("accel: AI channel 0 is already used by the road signal"));
+    m.road.analog.channel = 1;  // the accelerometer's
+    CHECK_THAT(check_channel_map(m), Contains("accel: AI channel 1 is already used by the road signal"));
 
     m = suspd::test::bench_map();
-    m.road.analog.channel = 8;  // AI 8 is the accelerometer's (AI 0, differential) negative input
+    m.road.analog.channel = 9;  // AI 9 is the accelerometer's (AI 1, differential) negative input
     m.road.analog.aref = Aref::Ground;
-    CHECK_THAT(check_channel_map(m), Contains("AI channel 8 (its differential pair) is already used by the road"));
+    CHECK_THAT(check_channel_map(m), Contains("AI channel 9 (its differential pair) is already used by the road"));
+
+    m = suspd::test::bench_map();
+    m.accel.channel = 8;  // AI 8 is the road's (AI 0, differential) negative input
+    m.accel.aref = Aref::Ground;
+    CHECK_THAT(check_channel_map(m), Contains("accel: AI channel 8 is already used by the road signal"));
 
     m = suspd::test::bench_map();
     m.accel.channel = 9;  // AI 9 cannot be the positive input of a differential pair
@@ -104,4 +109,56 @@ TEST_CASE("valve voltages outside the valve range are refused", "[channel_map]")
     m = suspd::test::bench_map();
     m.zero_samples = 0;
     CHECK_THAT(check_channel_map(m), Contains("zero_samples"));
+}
+
+TEST_CASE("the bench map is config/bench.yaml's wiring", "[channel_map]") {
+    const ChannelMap m = suspd::test::bench_map();
+    CHECK(m.road.kind == PositionChannel::Kind::Analog);
+    CHECK(m.road.analog.channel == 0);
+    CHECK(m.road.analog.gain == 0.01);
+    CHECK(m.accel.channel == 1);
+    CHECK(m.accel.gain == Approx(9.8097).epsilon(1e-5));  // 1 / 0.10194 V/(m/s^2)
+    CHECK(m.chassis.counter.counter == 0);
+    CHECK(m.chassis.counter.pfi_a == 8);
+    CHECK(m.chassis.counter.pfi_b == 10);
+    CHECK(m.wheel.counter.counter == 1);
+    CHECK(m.wheel.counter.pfi_a == 3);
+    CHECK(m.wheel.counter.pfi_b == 11);
+    CHECK(m.chassis.counter.pfi_z == -1);
+    CHECK(m.wheel.counter.pfi_z == -1);
+    CHECK(m.valve.safe_v == 5.0);
+    CHECK(m.valve.bias_v == 5.0);
+    CHECK(m.zero_samples == 500);
+}
+
+TEST_CASE("aref other is refused: on M-series it selects the internal calibration source", "[channel_map]") {
+    ChannelMap m = suspd::test::bench_map();
+    m.accel.aref = Aref::Other;
+    const std::string r = check_channel_map(m);
+    CHECK_THAT(r, Contains("accel: aref 'other'"));
+    CHECK_THAT(r, Contains("internal calibration source"));
+    CHECK_THAT(r, Contains("not the AI pin"));
+    m = suspd::test::bench_map();
+    m.road.analog.aref = Aref::Other;
+    CHECK_THAT(check_channel_map(m), Contains("road position: aref 'other'"));
+    m.road.analog.aref = Aref::Ground;
+    CHECK(check_channel_map(m).empty());
+}
+
+TEST_CASE("an index (Z) input on a position encoder is refused: it reloads the count every drum turn", "[channel_map]") {
+    for (int pin : {0, 4, 9, 15}) {
+        ChannelMap m = suspd::test::bench_map();
+        m.chassis.counter.pfi_z = pin;
+        const std::string r = check_channel_map(m);
+        INFO("pfi_z " << pin << ": " << r);
+        CHECK_THAT(r, Contains("chassis position: pfi_z " + std::to_string(pin)));
+        CHECK_THAT(r, Contains("reloads the count"));
+        CHECK_THAT(r, Contains("once per turn"));
+        CHECK_THAT(r, Contains("set pfi_z to -1"));
+    }
+    ChannelMap m = suspd::test::bench_map();
+    m.wheel.counter.pfi_z = 4;
+    CHECK_THAT(check_channel_map(m), Contains("wheel position: pfi_z 4"));
+    m.wheel.counter.pfi_z = -2;
+    CHECK_THAT(check_channel_map(m), Contains("wheel position: pfi_z -2 is not -1"));
 }

@@ -24,9 +24,14 @@ std::vector<std::string> counter_setup(int sub) {
     for (const Call& c : fake().log) {
         if (c.a[0] != sub) continue;
         auto s = [&](int n) {
-            std::string r = std::string(to_string(c.fn)) + "(";
-            for (int i = 0; i < n; ++i) r += (i ? "," : "") + std::to_string(c.a[static_cast<std::size_t>(i)]);
-            return r + ")";
+            std::string r = to_string(c.fn);
+            r += '(';
+            for (int i = 0; i < n; ++i) {
+                if (i > 0) r += ',';
+                r += std::to_string(c.a[static_cast<std::size_t>(i)]);
+            }
+            r += ')';
+            return r;
         };
         switch (c.fn) {
             case Fn::Reset: out.push_back(s(1)); break;
@@ -68,14 +73,14 @@ TEST_CASE("open configures both counters for X4 quadrature in COMEDI.md's order"
     CHECK(daq.board_name() == "pci-6229");
 
     // Counter 0 = subdevice 11 (the first COUNTER), pins A PFI8 -> 8+1 = 9, B PFI10 -> 10+0xb = 21,
-    // Z PFI9 -> 10. With an index: 0x2030000 | INDEX_ENABLE 0x400000 | PHASE_HIGH_A_HIGH_B (3 << 20)
-    // = 0x2730000 = 41091072. Gates disabled = 0x8000 = 32768; ARM_IMMEDIATE = 0.
+    // no index: Z DISABLED_OTHER_SELECT 0x8000 = 32768 and the plain mode 0x2030000 = 33751040
+    // (never INDEX_ENABLE). Gates disabled = 0x8000 = 32768; ARM_IMMEDIATE = 0.
     const std::vector<std::string> c0{
         "reset(11)",
         "data_write(11,0,0,0,0)", "data_write(11,1,0,0,0)", "data_write(11,2,0,0,0)",
         "set_gate_source(11,0,0,32768)", "set_gate_source(11,0,1,32768)",
-        "set_other_source(11,0,0,9)", "set_other_source(11,0,1,21)", "set_other_source(11,0,2,10)",
-        "set_counter_mode(11,0,41091072)",
+        "set_other_source(11,0,0,9)", "set_other_source(11,0,1,21)", "set_other_source(11,0,2,32768)",
+        "set_counter_mode(11,0,33751040)",
         "arm(11,0)"};
     CHECK(counter_setup(11) == c0);
     // Counter 1 = subdevice 12, found by searching from 11 + 1: A PFI3 -> 4, B PFI11 -> 22,
@@ -93,13 +98,13 @@ TEST_CASE("open configures both counters for X4 quadrature in COMEDI.md's order"
     for (const Call& c : finds) searched_from_12 |= (c.a[0] == COMEDI_SUBD_COUNTER && c.a[1] == 12);
     CHECK(searched_from_12);
 
-    // The safe voltage is written once, last: AO polynomial 32768 + 3276.8 * 0 V = 32768.
+    // The safe voltage is written once, last: AO polynomial 32768 + 3276.8 * 5 V = 49152.
     const auto ao = fake().ao_writes();
     REQUIRE(ao.size() == 1);
     CHECK(ao[0].a[1] == 0);       // AO channel 0
-    CHECK(ao[0].a[4] == 32768);
+    CHECK(ao[0].a[4] == 49152);
     CHECK(fake().log.back().fn == Fn::DataWrite);
-    CHECK(daq.last_written() == 0.0);
+    CHECK(daq.last_written() == 5.0);
 }
 
 TEST_CASE("soft calibration: the file's cubic reaches Units, the AO polynomial the valve", "[comedi]") {
@@ -115,16 +120,17 @@ TEST_CASE("soft calibration: the file's cubic reaches Units, the AO polynomial t
     CHECK(s.maxdata == 65535u);
 
     // The fake's cubic: v = 0.01 + 3.05e-4 d + 1e-10 d^2 + 2e-15 d^3, d = raw - 32768.
-    // Accel code 42768: d = 1e4 -> 0.01 + 3.05 + 0.01 + 0.002 = 3.072 V -> 9.81 * 3.072 = 30.13632 m/s^2.
+    // Accel code 42768: d = 1e4 -> 0.01 + 3.05 + 0.01 + 0.002 = 3.072 V -> 3.072 / 0.10194 = 30.1354 m/s^2.
     // Road code 32768: d = 0 -> 0.01 V -> 0.01 m/V * 0.01 V = 1e-4 m.
-    fake().ai_code[0] = 42768;  // accel on AI 0
-    fake().ai_code[1] = 32768;  // road on AI 1
+    fake().ai_code[1] = 42768;  // accel on AI 1
+    fake().ai_code[0] = 32768;  // road on AI 0
     RawInputs raw;
     REQUIRE(daq.read(raw) == Status::Ok);
     Units u(m, s);
     const Engineering e = u.convert(raw);
     CHECK(e.volts[1] == Approx(3.072));
-    CHECK(e.acc == Approx(30.13632));
+    CHECK(e.acc == Approx(3.072 / suspd::test::kBenchAccelSensitivity));
+    CHECK(e.acc == Approx(30.1354).epsilon(1e-5));
     CHECK(e.x_road == Approx(1.0e-4));
 
     // AO: code = 32768 + 3276.8 v. 5 V -> 49152; 12 V clamps to 10 V -> 65536 -> maxdata 65535;
@@ -152,8 +158,10 @@ TEST_CASE("without a calibration file: nominal conversion and a warning naming c
     // Nominal AI: -10 V + 20 V * raw / 65535: raw 0 -> -10 V, raw 65535 -> +10 V.
     CHECK(daq.ai_slots().to_volts[0].eval(0.0) == Approx(-10.0));
     CHECK(daq.ai_slots().to_volts[1].eval(65535.0) == Approx(10.0));
-    // Nominal AO: (v + 10) * 65535 / 20: 0 V -> 32767.5 -> 32768 (nearest), 10 V -> 65535.
-    CHECK(fake().ao_writes().back().a[4] == 32768);
+    // Nominal AO: (v + 10) * 65535 / 20: safe 5 V -> 49151.25 -> 49151 (nearest), 0 V -> 32767.5 ->
+    // 32768, 10 V -> 65535.
+    CHECK(fake().ao_writes().back().a[4] == 49151);
+    CHECK(daq.valve_code(0.0) == 32768u);
     CHECK(daq.valve_code(10.0) == 65535u);
 }
 
@@ -216,7 +224,7 @@ TEST_CASE("missing AI or AO subdevices are refused", "[comedi][errors]") {
 TEST_CASE("a channel or range the board lacks is refused", "[comedi][errors]") {
     fake().reset();
     fake().subdevices[0].n_channels = 8;  // a board with 8 AI channels cannot pair AI 1 with AI 9
-    require_open_fails(suspd::test::bench_map(), {"does not fit", "8 AI", "road position: AI channel 1 cannot be differential"});
+    require_open_fails(suspd::test::bench_map(), {"does not fit", "8 AI", "road position: AI channel 0 cannot be differential"});
 
     fake().reset();
     ChannelMap m = suspd::test::bench_map();

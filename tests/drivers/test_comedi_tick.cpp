@@ -5,6 +5,8 @@
 #include <cerrno>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "bench_map.hpp"
 #include "fake_comedi.hpp"
@@ -28,10 +30,10 @@ struct Opened {
 TEST_CASE("read: one insn list holding every AI channel and both counters", "[comedi][tick]") {
     fake().reset();
     Opened o;
-    // Bench map: road (AI 1) and accel (AI 0) analog, chassis and wheel on counters: 2 + 2 = 4.
+    // Bench map: road (AI 0) and accel (AI 1) analog, chassis and wheel on counters: 2 + 2 = 4.
     REQUIRE(o.daq.insn_count() == 4);
-    fake().ai_code[0] = 40000;
-    fake().ai_code[1] = 30000;
+    fake().ai_code[0] = 30000;
+    fake().ai_code[1] = 40000;
     fake().counter[0] = 0xFFFFFFFEu;  // subdevice 11
     fake().counter[1] = 123456u;      // subdevice 12
     RawInputs raw;
@@ -43,8 +45,8 @@ TEST_CASE("read: one insn list holding every AI channel and both counters", "[co
     // Slot order road, accel; differential ranges 0: CR_PACK(chan, 0, AREF_DIFF).
     CHECK(l[0].insn == INSN_READ);
     CHECK(l[0].subdev == 0u);
-    CHECK(l[0].chanspec == CR_PACK(1u, 0u, AREF_DIFF));
-    CHECK(l[1].chanspec == CR_PACK(0u, 0u, AREF_DIFF));
+    CHECK(l[0].chanspec == CR_PACK(0u, 0u, AREF_DIFF));
+    CHECK(l[1].chanspec == CR_PACK(1u, 0u, AREF_DIFF));
     CHECK(l[2].subdev == 11u);
     CHECK(l[3].subdev == 12u);
     CHECK(l[2].chanspec == CR_PACK(0u, 0u, 0u));
@@ -82,13 +84,15 @@ TEST_CASE("write: one data_write per write, safe writes the safe code", "[comedi
     CHECK(fake().log[0].a[4] == 49152);
     CHECK(fake().log[1].a[4] == 40960);
     CHECK(o.daq.last_written() == 2.5);
-    REQUIRE(o.daq.safe() == Status::Ok);
-    CHECK(fake().log.back().a[4] == 32768);
-    CHECK(o.daq.last_written() == 0.0);
+    REQUIRE(o.daq.safe() == Status::Ok);  // safe 5 V -> 49152
+    CHECK(fake().log.back().a[4] == 49152);
+    CHECK(o.daq.last_written() == 5.0);
     // A non-finite command drives the valve to safe, never to a garbage code.
+    REQUIRE(o.daq.write(2.5) == Status::Ok);
     REQUIRE(o.daq.write(std::numeric_limits<double>::quiet_NaN()) == Status::Ok);
-    CHECK(fake().log.back().a[4] == 32768);
-    CHECK(fake().count(Fn::DataWrite) == 4);
+    CHECK(fake().log.back().a[4] == 49152);
+    CHECK(o.daq.last_written() == 5.0);
+    CHECK(fake().count(Fn::DataWrite) == 5);
 }
 
 TEST_CASE("write: the valve's slew limit caps the step per write", "[comedi][tick]") {
@@ -96,28 +100,42 @@ TEST_CASE("write: the valve's slew limit caps the step per write", "[comedi][tic
     ChannelMap m = suspd::test::bench_map();
     m.valve.slew_v_per_s = 100.0;  // at 1 kHz: 100 / 1000 = 0.1 V per write
     Opened o(m);
-    REQUIRE(o.daq.write(5.0) == Status::Ok);
-    CHECK(o.daq.last_written() == Approx(0.1));
-    REQUIRE(o.daq.write(5.0) == Status::Ok);
-    CHECK(o.daq.last_written() == Approx(0.2));
+    REQUIRE(o.daq.write(0.0) == Status::Ok);  // from the safe 5 V
+    CHECK(o.daq.last_written() == Approx(4.9));
+    REQUIRE(o.daq.write(0.0) == Status::Ok);
+    CHECK(o.daq.last_written() == Approx(4.8));
     // safe() is not slew-limited: the safe state must be reached at once.
     REQUIRE(o.daq.safe() == Status::Ok);
-    CHECK(o.daq.last_written() == 0.0);
+    CHECK(o.daq.last_written() == 5.0);
+    REQUIRE(o.daq.write(10.0) == Status::Ok);
+    CHECK(o.daq.last_written() == Approx(5.1));
 }
 
-TEST_CASE("a short list count is ShortRead, an errno is ReadError, a failed write WriteError", "[comedi][tick]") {
+TEST_CASE("ETIME is Timeout, another errno ReadError, a short count ReadError (EIO), a failed write WriteError",
+          "[comedi][tick]") {
     fake().reset();
     Opened o;
     RawInputs raw;
     raw.ai[0] = 999;
-    fake().insn_short = 2;
-    CHECK(o.daq.read(raw) == Status::ShortRead);
+    // An AI conversion timeout: comedi_do_insnlist returns -1 with errno ETIME.
+    fake().insn_errno = ETIME;
+    CHECK(o.daq.read(raw) == Status::Timeout);
+    CHECK(o.daq.last_errno() == ETIME);
     CHECK(raw.ai[0] == 999u);  // nothing half-read is handed over
-    fake().insn_short = -1;
     fake().insn_errno = EIO;
     CHECK(o.daq.read(raw) == Status::ReadError);
     CHECK(o.daq.last_errno() == EIO);
+    fake().insn_errno = EINVAL;
+    const Daq& d = o.daq;  // through the interface
+    CHECK(o.daq.read(raw) == Status::ReadError);
+    CHECK(d.last_errno() == EINVAL);
+    // A partial count (the kernel never returns one) is still not Ok.
     fake().insn_errno = 0;
+    fake().insn_short = 2;
+    CHECK(o.daq.read(raw) == Status::ReadError);
+    CHECK(o.daq.last_errno() == EIO);
+    CHECK(raw.ai[0] == 999u);
+    fake().insn_short = -1;
     CHECK(o.daq.read(raw) == Status::Ok);
 
     REQUIRE(o.daq.write(4.0) == Status::Ok);
@@ -125,7 +143,34 @@ TEST_CASE("a short list count is ShortRead, an errno is ReadError, a failed writ
     CHECK(o.daq.write(6.0) == Status::WriteError);
     CHECK(o.daq.last_written() == 4.0);  // the valve still holds what was last written
     CHECK(o.daq.safe() == Status::WriteError);
-    CHECK(fake().count(Fn::InsnList) == 3);
+    CHECK(fake().count(Fn::InsnList) == 5);
+}
+
+TEST_CASE("Status keeps its recorded numbers, Timeout replaces ShortRead", "[comedi][tick]") {
+    CHECK(static_cast<int>(Status::Ok) == 0);
+    CHECK(static_cast<int>(Status::ReadError) == 1);
+    CHECK(static_cast<int>(Status::Timeout) == 2);
+    CHECK(static_cast<int>(Status::WriteError) == 3);
+    CHECK(static_cast<int>(Status::NotOpen) == 4);
+    CHECK(std::string(to_string(Status::Timeout)) == "timeout");
+    CHECK(std::string(to_string(Status::ReadError)) == "read_error");
+}
+
+TEST_CASE("write: valve_clamped says the command was beyond the valve's range", "[comedi][tick]") {
+    fake().reset();
+    Opened o;
+    const Daq& d = o.daq;
+    REQUIRE(o.daq.write(12.0) == Status::Ok);
+    CHECK(d.valve_clamped());
+    CHECK(o.daq.last_written() == 10.0);
+    REQUIRE(o.daq.write(10.0) == Status::Ok);  // at the limit, not beyond
+    CHECK_FALSE(d.valve_clamped());
+    REQUIRE(o.daq.write(-0.5) == Status::Ok);
+    CHECK(d.valve_clamped());
+    REQUIRE(o.daq.safe() == Status::Ok);
+    CHECK_FALSE(d.valve_clamped());
+    REQUIRE(o.daq.write(std::numeric_limits<double>::quiet_NaN()) == Status::Ok);
+    CHECK_FALSE(d.valve_clamped());  // non-finite goes to safe; it is not saturation
 }
 
 TEST_CASE("before open and after close: NotOpen, and close writes safe then closes", "[comedi][tick]") {
@@ -141,11 +186,14 @@ TEST_CASE("before open and after close: NotOpen, and close writes safe then clos
     REQUIRE(daq.write(5.0) == Status::Ok);
     fake().log.clear();
     daq.close();
-    REQUIRE(fake().log.size() == 2);
-    CHECK(fake().log[0].fn == Fn::DataWrite);
+    // The safe write, the five unlocks (PFI, counters, AO, AI: the reverse of locking), close.
+    const std::vector<Fn> seq{Fn::DataWrite, Fn::Unlock, Fn::Unlock, Fn::Unlock, Fn::Unlock, Fn::Unlock, Fn::Close};
+    REQUIRE(fake().sequence() == seq);
     CHECK(fake().log[0].a[0] == 1);  // AO subdevice
-    CHECK(fake().log[0].a[4] == 32768);
-    CHECK(fake().log[1].fn == Fn::Close);
+    CHECK(fake().log[0].a[4] == 49152);
+    CHECK(fake().log[1].a[0] == 7);
+    CHECK(fake().log[5].a[0] == 0);
+    CHECK(fake().locked == decltype(fake().locked){});
     CHECK(daq.read(raw) == Status::NotOpen);
 }
 

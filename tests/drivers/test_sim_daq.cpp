@@ -97,7 +97,8 @@ TEST_CASE("sim: raw codes round-trip through Units to within one LSB", "[sim_daq
     Units u(m, daq.ai_slots());
     auto road = suspd::test::sine_road();
     // One LSB of the +-10 V, 16-bit ADC is 20/65535 V: 3.05e-6 m of road at 0.01 m/V and
-    // 2.99e-3 m/s^2 of acceleration at 9.81 m/s^2 per V. A counter's floor() loses < 1 count.
+    // 2.99e-3 m/s^2 of acceleration at 9.81 m/s^2 per V (the model's 1 V/g; the map's gain is
+    // 1 / 0.10194 = 9.8097, 3e-5 apart). A counter's floor() loses < 1 count.
     const double lsb = 20.0 / 65535.0;
     double worst_road = 0, worst_acc = 0, worst_x1 = 0, worst_x3 = 0, max_x1 = 0;
     for (int k = 0; k < 4000; ++k) {
@@ -158,13 +159,13 @@ TEST_CASE("sim: the valve goes through range clamp, slew limit and the 16-bit DA
     SimDaq daq(suspd::test::bench_config(), suspd::test::sine_road());
     CHECK(daq.write(5.0) == Status::NotOpen);
     daq.open(m);
-    // Safe 0 V: code round(10/20 * 65535) = round(32767.5) = 32768 (ties up) -> 20/65535 * 0.5 V.
-    const double safe_q = -10.0 + 32768.0 * 20.0 / 65535.0;
+    // Safe 5 V: code round(15/20 * 65535) = round(49151.25) = 49151.
+    const double safe_q = -10.0 + 49151.0 * 20.0 / 65535.0;
     CHECK(daq.last_written() == Approx(safe_q).epsilon(1e-12));
     CHECK(daq.valve_applied() == daq.last_written());
-    // 5 V: round(49151.25) = 49151.
-    REQUIRE(daq.write(5.0) == Status::Ok);
-    CHECK(daq.last_written() == Approx(-10.0 + 49151.0 * 20.0 / 65535.0).epsilon(1e-12));
+    // 0 V: round(32767.5) = 32768 (ties up) -> 20/65535 * 0.5 V.
+    REQUIRE(daq.write(0.0) == Status::Ok);
+    CHECK(daq.last_written() == Approx(-10.0 + 32768.0 * 20.0 / 65535.0).epsilon(1e-12));
     REQUIRE(daq.write(20.0) == Status::Ok);  // clamped to v_max = 10 V = code 65535
     CHECK(daq.last_written() == 10.0);
     REQUIRE(daq.write(std::numeric_limits<double>::infinity()) == Status::Ok);  // non-finite: safe
@@ -172,8 +173,10 @@ TEST_CASE("sim: the valve goes through range clamp, slew limit and the 16-bit DA
 
     m.valve.slew_v_per_s = 100.0;  // 0.1 V per 1 kHz tick
     daq.open(m);
-    REQUIRE(daq.write(5.0) == Status::Ok);
+    REQUIRE(daq.write(10.0) == Status::Ok);
     CHECK(daq.last_written() == Approx(safe_q + 0.1).margin(20.0 / 65535.0));
+    REQUIRE(daq.write(0.0) == Status::Ok);  // the step is from what the DAC put out
+    CHECK(daq.last_written() == Approx(safe_q).margin(20.0 / 65535.0));
     REQUIRE(daq.safe() == Status::Ok);  // not slew-limited
     CHECK(daq.last_written() == Approx(safe_q).epsilon(1e-12));
     daq.close();
@@ -263,4 +266,22 @@ TEST_CASE("sim: read, convert, write and safe do not allocate", "[sim_daq][rt]")
     REQUIRE(guard.allocations() == 0);
     CHECK(ok == 5000);
     CHECK(std::isfinite(sum));
+}
+
+TEST_CASE("sim: through the Daq interface, no warnings, and valve_clamped follows the stage", "[sim_daq]") {
+    SimDaq daq(suspd::test::bench_config(), suspd::test::sine_road());
+    daq.open(suspd::test::bench_map());
+    const Daq& d = daq;
+    CHECK(d.warnings().empty());
+    CHECK(d.last_errno() == 0);
+    REQUIRE(daq.write(11.0) == Status::Ok);
+    CHECK(d.valve_clamped());
+    CHECK(daq.last_written() == 10.0);
+    REQUIRE(daq.write(5.0) == Status::Ok);
+    CHECK_FALSE(d.valve_clamped());
+    REQUIRE(daq.write(-1.0) == Status::Ok);
+    CHECK(d.valve_clamped());
+    REQUIRE(daq.safe() == Status::Ok);
+    CHECK_FALSE(d.valve_clamped());
+    CHECK(daq.valve_stage().safe_v() == 5.0);
 }

@@ -13,6 +13,9 @@ using namespace suspd::drivers;
 
 namespace {
 
+// The bench map's accelerometer gain, m/s^2 per V (1 / 0.10194 V/(m/s^2)).
+const double kAccGain = 1.0 / suspd::test::kBenchAccelSensitivity;
+
 // Slots of the bench map (slot 0 = road, slot 1 = accel) with 1 mV per code, 0 V at code 0.
 AiSlots millivolt_slots(const ChannelMap& m) {
     AiSlots s = make_ai_slots(m);
@@ -92,12 +95,13 @@ TEST_CASE("analog signals: gain * volts + offset through the slot polynomial", "
     s.to_volts[0] = Poly{{0.0, 1.0e-3, 0.0, 0.0}, 0.0, 1};
     Units u(m, s);
     // road: 1500 codes * 1 mV = 1.5 V -> 0.01 m/V * 1.5 V + 0.002 m = 0.017 m.
-    // accel: d = 10000 -> 0.01 + 3.05 + 0.01 + 0.002 = 3.072 V -> 9.81 * 3.072 = 30.13632 m/s^2.
+    // accel: d = 10000 -> 0.01 + 3.05 + 0.01 + 0.002 = 3.072 V -> 3.072 / 0.10194 = 30.1354 m/s^2.
     const Engineering e = u.convert(raw(0, 0, 1500, 42768));
     CHECK(e.volts[0] == Approx(1.5));
     CHECK(e.x_road == Approx(0.017));
     CHECK(e.volts[1] == Approx(3.072));
-    CHECK(e.acc == Approx(30.13632));
+    CHECK(e.acc == Approx(3.072 * kAccGain));
+    CHECK(e.acc == Approx(30.1354).epsilon(1e-5));
 }
 
 TEST_CASE("a code above maxdata converts to NaN", "[units]") {
@@ -114,11 +118,12 @@ TEST_CASE("a code above maxdata converts to NaN", "[units]") {
 }
 
 TEST_CASE("zeroing at rest averages N samples into offsets", "[units]") {
-    const ChannelMap m = suspd::test::bench_map();  // zero_samples = 4
+    ChannelMap m = suspd::test::bench_map();
+    m.zero_samples = 4;
     Units u(m, millivolt_slots(m));
     u.begin_zeroing();
     // Four ticks: chassis counts 0, 10, 20, 30 (mean 15 counts = 1.5e-4 m); road codes
-    // 1000, 1002, 998, 1000 (mean 1 V = 0.01 m); accel codes 2000 each (2 V = 19.62 m/s^2).
+    // 1000, 1002, 998, 1000 (mean 1 V = 0.01 m); accel codes 2000 each (2 V / 0.10194 = 19.62 m/s^2).
     const std::uint32_t chassis[4] = {0, 10, 20, 30};
     const std::uint32_t road[4] = {1000, 1002, 998, 1000};
     for (int i = 0; i < 4; ++i) {
@@ -132,7 +137,7 @@ TEST_CASE("zeroing at rest averages N samples into offsets", "[units]") {
     u.commit_zero();
     CHECK(u.zero().x_chassis == Approx(1.5e-4));
     CHECK(u.zero().x_road == Approx(0.01));
-    CHECK(u.zero().acc == Approx(19.62));
+    CHECK(u.zero().acc == Approx(2.0 * kAccGain));
     // At the mean rest values every signal now reads 0.
     const Engineering e = u.convert(raw(15, 0, 1000, 2000));
     CHECK(e.x_chassis == Approx(0.0).margin(1e-15));
@@ -143,7 +148,7 @@ TEST_CASE("zeroing at rest averages N samples into offsets", "[units]") {
     for (int i = 0; i < 4; ++i) u.add_zero_sample(u.convert(raw(15, 0, 1000, 2000)));
     u.commit_zero();
     CHECK(u.zero().x_chassis == Approx(1.5e-4));
-    CHECK(u.zero().acc == Approx(19.62));
+    CHECK(u.zero().acc == Approx(2.0 * kAccGain));
 }
 
 TEST_CASE("convert and zeroing do not allocate", "[units][rt]") {

@@ -1,12 +1,12 @@
 suspd_test(test_run SOURCES test_supervisor_faults.cpp test_live_gains.cpp test_daemon_config.cpp
-           test_loop_no_alloc.cpp
-           LIBS suspd_daemon LABELS unit)
+           test_loop_no_alloc.cpp test_loop_timing.cpp
+           LIBS suspd_service suspd_offline LABELS unit)
 # Whole-process tests: the real daemon on the simulated bench, signalled from outside.
-suspd_test(test_daemon_process SOURCES test_daemon_process.cpp LIBS suspd_daemon LABELS process)
+suspd_test(test_daemon_process SOURCES test_daemon_process.cpp test_daemon_safety.cpp LIBS suspd_recording suspd_protocol LABELS process)
 target_compile_definitions(test_daemon_process PRIVATE SUSPD_BIN="$<TARGET_FILE:suspd>" SUSPCTL_BIN="$<TARGET_FILE:suspctl>")
 add_dependencies(test_daemon_process suspd suspctl)
 
-# The loop, the command path (DaemonControl -> lock-free mailbox -> loop), the snapshots
+# The loop, the command path (LoopCommands -> lock-free mailbox -> loop), the snapshots
 # and the recorder under ThreadSanitizer: every library source built again with
 # -fsanitize=thread into one archive, so no uninstrumented suspd code hides a race.
 option(SUSPD_TSAN_TESTS "Build the ThreadSanitizer run of the daemon's threads" ON)
@@ -14,11 +14,13 @@ if(SUSPD_TSAN_TESTS AND NOT SUSPD_SANITIZE)
   file(GLOB _tsan_src CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/control/src/*.cpp ${PROJECT_SOURCE_DIR}/sim/src/*.cpp
     ${PROJECT_SOURCE_DIR}/drivers/src/*.cpp ${PROJECT_SOURCE_DIR}/config/src/*.cpp
-    ${PROJECT_SOURCE_DIR}/daemon/src/*.cpp)
+    ${PROJECT_SOURCE_DIR}/daemon/*/src/*.cpp)
   add_library(suspd_tsan_all STATIC ${_tsan_src})
   target_include_directories(suspd_tsan_all PUBLIC
     ${PROJECT_SOURCE_DIR}/control/include ${PROJECT_SOURCE_DIR}/sim/include ${PROJECT_SOURCE_DIR}/drivers/include
-    ${PROJECT_SOURCE_DIR}/config/include ${PROJECT_SOURCE_DIR}/daemon/include)
+    ${PROJECT_SOURCE_DIR}/config/include ${PROJECT_SOURCE_DIR}/daemon/realtime/include
+    ${PROJECT_SOURCE_DIR}/daemon/recording/include ${PROJECT_SOURCE_DIR}/daemon/protocol/include
+    ${PROJECT_SOURCE_DIR}/daemon/service/include ${PROJECT_SOURCE_DIR}/daemon/offline/include)
   target_compile_definitions(suspd_tsan_all PUBLIC EIGEN_MAX_ALIGN_BYTES=16
     SUSPD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" SUSPD_INSTALLED_CONFIG_DIR="/usr/share/suspd")
   target_compile_options(suspd_tsan_all PUBLIC -fsanitize=thread -fno-omit-frame-pointer -O1 -g)
@@ -27,7 +29,7 @@ if(SUSPD_TSAN_TESTS AND NOT SUSPD_SANITIZE)
     CLI11::CLI11 PkgConfig::COMEDI Threads::Threads)
   add_executable(test_run_tsan ${PROJECT_SOURCE_DIR}/tests/support/catch_main.cpp
     ${PROJECT_SOURCE_DIR}/tests/support/no_alloc.cpp test_live_gains.cpp test_loop_no_alloc.cpp
-    ${PROJECT_SOURCE_DIR}/tests/socket/test_control_socket.cpp)
+    test_loop_timing.cpp ${PROJECT_SOURCE_DIR}/tests/socket/test_control_socket.cpp)
   target_include_directories(test_run_tsan PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/socket)
   target_compile_definitions(test_run_tsan PRIVATE SUSPD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_run_tsan PRIVATE suspd_tsan_all Catch2::Catch2)

@@ -5,9 +5,10 @@
 #include <thread>
 
 #include "suspd/config/daemon_config.hpp"
-#include "suspd/daemon/backend.hpp"
-#include "suspd/daemon/pipeline.hpp"
-#include "suspd/daemon/rt_loop.hpp"
+#include "suspd/service/backend.hpp"
+#include "suspd/realtime/pipeline.hpp"
+#include "suspd/realtime/rt_loop.hpp"
+#include "suspd/recording/recorder.hpp"
 
 namespace suspd::test {
 
@@ -33,26 +34,21 @@ struct SimLoopRig {
     PacedFakeClock clock;
     std::unique_ptr<daemon::RtLoop> loop;
 
-    explicit SimLoopRig(std::uint64_t duration_ticks) {
+    // `clock`: another clock to drive the loop with (stalls, frozen time); null: the paced one.
+    explicit SimLoopRig(std::uint64_t duration_ticks, daemon::Clock* other_clock = nullptr) {
         cfg = config::load_daemon_config(std::string(SUSPD_SOURCE_DIR) + "/config/sim.yaml",
                                          {{"channels.zero_samples", "50"}});
         daq = daemon::make_daq(cfg, "sim");
         daq->open(cfg.channels);
-        daemon::PipelineSpec spec;
-        spec.rate_hz = cfg.loop.rate_hz;
-        spec.estimator = cfg.estimator;
-        spec.supervisor = cfg.supervisor;
-        spec.model = cfg.model;
-        spec.gains = cfg.gains;
-        pipe = std::make_unique<daemon::Pipeline>(*daq, cfg.channels, spec);
+        pipe = std::make_unique<daemon::Pipeline>(*daq, cfg.channels, daemon::pipeline_spec(cfg));
         recorder = std::make_unique<daemon::Recorder>();
         daemon::RtLoopOptions lo;
         lo.rate_hz = cfg.loop.rate_hz;
-        lo.duration_ticks = duration_ticks;
+        lo.duration_s = static_cast<double>(duration_ticks) / cfg.loop.rate_hz;
         lo.arm_when_ready = true;
         lo.fifo_priority = 0;  // no privileges needed in tests
         lo.stack_prefault_kib = 64;
-        loop = std::make_unique<daemon::RtLoop>(pipe->tick(), *daq, pipe->controllers(), recorder.get(), clock, lo);
+        loop = std::make_unique<daemon::RtLoop>(*pipe, recorder.get(), other_clock ? *other_clock : clock, lo);
     }
 };
 

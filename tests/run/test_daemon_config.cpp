@@ -74,7 +74,7 @@ TEST_CASE("a safe voltage outside the valve's range") {
 TEST_CASE("an unstable gain in the daemon config") {
     const auto f = write_tmp("g.yaml", "gains:\n  eta: -20\n");
     CHECK(error_of([&] { config::load_daemon_config(f); }) ==
-          f + ":2:8: gains.eta: -20 is out of range; allowed > 0 m/s^2");
+          f + ":2:8: gains.eta: -20 is out of range; allowed (0, 200] m/s^2");
 }
 
 TEST_CASE("gains given twice") {
@@ -102,7 +102,7 @@ TEST_CASE("a telemetry queue that is not a power of two") {
 TEST_CASE("gain requests are validated exactly like the files") {
     const control::Gains base;
     CHECK(error_of([&] { config::apply_gain_overrides(base, {{"v2", "0"}}); }) ==
-          "(request) v2: 0 is out of range; allowed > 0 1/s");
+          "(request) v2: 0 is out of range; allowed (0, 1000] 1/s");
     CHECK(error_of([&] { config::apply_gain_overrides(base, {{"switching", "bang"}}); }) ==
           "(request) switching: 'bang' is not allowed; allowed: sat, sign");
     const auto g = config::apply_gain_overrides(base, {{"lambda", "12"}, {"eta", "15"}});

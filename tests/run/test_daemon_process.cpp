@@ -1,116 +1,10 @@
 // The daemon as a process on the simulated bench: SIGTERM, SIGKILL and SIGHUP from
 // outside, the recording and the stats checked afterwards.
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "daemon_process.hpp"
 
-#include <catch2/catch.hpp>
-#include <chrono>
-#include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <regex>
-#include <sstream>
-#include <thread>
-
-#include "suspd/daemon/recording.hpp"
-
-extern char** environ;
 using namespace suspd;
+using namespace suspd::test_process;
 namespace fs = std::filesystem;
-
-namespace {
-
-// Starts `args` with stdout and stderr into `log`; returns the pid.
-pid_t spawn(std::vector<std::string> args, const std::string& log) {
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    pid_t pid = -1;
-    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    REQUIRE(rc == 0);
-    return pid;
-}
-
-struct Daemon {
-    pid_t pid = -1;
-    std::string log;
-
-    static fs::path dir() {
-        const auto d = fs::temp_directory_path() / ("suspd-proc-" + std::to_string(::getpid()));
-        fs::create_directories(d);
-        return d;
-    }
-
-    explicit Daemon(const std::string& name, std::vector<std::string> extra) {
-        log = (dir() / (name + ".log")).string();
-        std::vector<std::string> args = {SUSPD_BIN, "run", "--config", std::string(SUSPD_SOURCE_DIR) + "/config/sim.yaml",
-                                         "--set", "socket.path=" + (dir() / (name + ".sock")).string(),
-                                         "--set", "channels.zero_samples=100"};
-        args.insert(args.end(), extra.begin(), extra.end());
-        pid = spawn(std::move(args), log);
-    }
-
-    std::string log_text() const {
-        std::ifstream in(log);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    }
-
-    // Waits for a line matching `re` in the log (the daemon's own words).
-    bool wait_log(const std::string& re, double seconds = 20) const {
-        const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-        const std::regex r(re);
-        while (std::chrono::steady_clock::now() < end) {
-            if (std::regex_search(log_text(), r)) return true;
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-        return false;
-    }
-
-    int wait_exit() {
-        int st = 0;
-        REQUIRE(::waitpid(pid, &st, 0) == pid);
-        pid = -1;
-        return st;
-    }
-
-    ~Daemon() {
-        if (pid > 0) {
-            ::kill(pid, SIGKILL);
-            ::waitpid(pid, nullptr, 0);
-        }
-    }
-};
-
-struct Read {
-    std::vector<daemon::TickRecord> ticks;
-    std::vector<daemon::EventRecord> events;
-    daemon::ReadStatus status;
-};
-Read read_recording(const std::string& path) {
-    daemon::RecordingReader rd;
-    REQUIRE(rd.open(path));
-    Read out;
-    out.status = rd.for_each([&](const daemon::TickRecord& r) { out.ticks.push_back(r); },
-                             [&](const daemon::EventRecord& e) { out.events.push_back(e); });
-    return out;
-}
-
-nlohmann::json read_json(const std::string& path) {
-    std::ifstream in(path);
-    return nlohmann::json::parse(in);
-}
-
-}  // namespace
 
 TEST_CASE("SIGTERM mid-run: every tick recorded, a clean end, the safe voltage last, exit 0") {
     const auto rec = (Daemon::dir() / "term.rec").string();
@@ -144,7 +38,7 @@ TEST_CASE("SIGTERM mid-run: every tick recorded, a clean end, the safe voltage l
     CHECK(j["latency_us"]["max"].get<double>() >= j["latency_us"]["p99"].get<double>());
 }
 
-TEST_CASE("a timed run (--duration) stops as SIGTERM would, with exactly rate x duration ticks") {
+TEST_CASE("a timed run (--duration) stops as SIGTERM would, after rate x duration slots") {
     const auto rec = (Daemon::dir() / "dur.rec").string();
     const auto stats = (Daemon::dir() / "dur.json").string();
     fs::remove(rec);
@@ -154,10 +48,13 @@ TEST_CASE("a timed run (--duration) stops as SIGTERM would, with exactly rate x 
     REQUIRE(WIFEXITED(st));
     CHECK(WEXITSTATUS(st) == 0);
     const auto j = read_json(stats);
-    CHECK(j["ticks"] == 1500);  // 1.5 s at 1 kHz
+    // 1.5 s at 1 kHz: 1500 slots, each run or (on this non-real-time machine) skipped late.
+    const auto ticks = j["ticks"].get<std::uint64_t>(), missed = j["missed_ticks"].get<std::uint64_t>();
+    CHECK(ticks <= 1500);
+    CHECK(ticks + missed >= 1500);
     CHECK(j["exit_reason"] == "duration");
     const Read r = read_recording(rec);
-    CHECK(r.ticks.size() == 1500);
+    CHECK(r.ticks.size() == ticks);
     CHECK(r.ticks.back().u_out == Approx(5.0).margin(20.0 / 65535));
 }
 
@@ -259,7 +156,7 @@ TEST_CASE("suspctl drives the running daemon: status, disarm, controller, arm, g
     CHECK_THAT(refused.second, Catch::Contains("IDLE only"));
     auto bad = suspctl(sock, {"gains", "set", "lambda=0"});
     CHECK(bad.first == 1);
-    CHECK_THAT(bad.second, Catch::Contains("lambda: 0 is out of range; allowed > 0"));
+    CHECK_THAT(bad.second, Catch::Contains("lambda: 0 is out of range; allowed (0, 200]"));
     CHECK(suspctl(sock, {"gains", "set", "lambda=12", "eta=15"}).first == 0);
     const std::string rec = (Daemon::dir() / "ctl.rec").string();
     fs::remove(rec);
@@ -279,3 +176,4 @@ TEST_CASE("suspctl drives the running daemon: status, disarm, controller, arm, g
     CHECK(r.ticks.size() > 300);  // about half a second at 1 kHz
     CHECK(r.status.tail == daemon::TailState::Clean);
 }
+

@@ -5,8 +5,8 @@
 #include <map>
 
 #include "sim_loop_rig.hpp"
-#include "suspd/daemon/daemon_control.hpp"
-#include "suspd/daemon/recording.hpp"
+#include "suspd/service/loop_commands.hpp"
+#include "suspd/recording/recording.hpp"
 
 using namespace suspd;
 
@@ -58,12 +58,12 @@ TEST_CASE("a socket gain change takes effect exactly at the tick the loop report
         REQUIRE(rig.recorder->start(path, "{}"));
         rig.loop->start();
         rig.loop->go();
-        daemon::DaemonControl ctl(*rig.loop, *rig.recorder, rig.cfg, "{}");
+        daemon::LoopCommands ctl(*rig.loop, *rig.recorder, rig.cfg, "{}");
         wait_ticks(*rig.loop, 400);  // armed after 50 zeroing ticks
-        const daemon::Reply r = ctl.gains_set({{"lambda", "25"}, {"eta", "12"}});
+        const daemon::Reply r = ctl.gains_set({{"lambda", "18"}, {"eta", "12"}});
         REQUIRE(r.ok);
         applied = r.data["tick"].get<std::uint64_t>();
-        CHECK(r.data["gains"]["lambda"].get<double>() == 25.0);
+        CHECK(r.data["gains"]["lambda"].get<double>() == 18.0);
         rig.loop->join();
         rig.recorder->stop();
     }
@@ -80,7 +80,7 @@ TEST_CASE("a socket gain change takes effect exactly at the tick the loop report
         REQUIRE(b[k].S == a[k].S);
         REQUIRE(b[k].u_cmd == a[k].u_cmd);
     }
-    // ...and at the reported tick S = lambda e1 + e2 + d1hat (Eq. 26) already uses lambda = 25.
+    // ...and at the reported tick S = lambda e1 + e2 + d1hat (Eq. 26) already uses lambda = 18.
     CHECK(b[applied].S != a[applied].S);
     // The recording says so, with that tick number.
     bool found = false;
@@ -88,7 +88,7 @@ TEST_CASE("a socket gain change takes effect exactly at the tick the loop report
         if (e.kind == daemon::EventKind::GainChange) {
             found = true;
             CHECK(e.tick == applied);
-            CHECK_THAT(std::string(daemon::event_text(e)), Catch::StartsWith("lambda=25 eta=12 "));
+            CHECK_THAT(std::string(daemon::event_text(e)), Catch::StartsWith("lambda=18 eta=12 "));
         }
     }
     CHECK(found);
@@ -100,11 +100,11 @@ TEST_CASE("an invalid gain change is rejected with its reason and changes nothin
     REQUIRE(rig.recorder->start(path, "{}"));
     rig.loop->start();
     rig.loop->go();
-    daemon::DaemonControl ctl(*rig.loop, *rig.recorder, rig.cfg, "{}");
+    daemon::LoopCommands ctl(*rig.loop, *rig.recorder, rig.cfg, "{}");
     wait_ticks(*rig.loop, 100);
     const daemon::Reply bad = ctl.gains_set({{"lambda", "-3"}});
     CHECK_FALSE(bad.ok);
-    CHECK_THAT(bad.error, Catch::Contains("old gains kept") && Catch::Contains("lambda: -3 is out of range; allowed > 0"));
+    CHECK_THAT(bad.error, Catch::Contains("old gains kept") && Catch::Contains("lambda: -3 is out of range; allowed (0, 200]"));
     const daemon::Reply typo = ctl.gains_set({{"lamda", "3"}});
     CHECK_FALSE(typo.ok);
     CHECK_THAT(typo.error, Catch::Contains("did you mean 'lambda'"));
@@ -123,11 +123,54 @@ TEST_CASE("an invalid gain change is rejected with its reason and changes nothin
     for (const auto& e : events) CHECK(e.kind != daemon::EventKind::GainChange);
 }
 
+TEST_CASE("two partial gains set calls back to back both hold: the second does not revert the first") {
+    // The second call used to merge into the gains of the last 100 ms status snapshot,
+    // which did not yet hold the first change.
+    test::SimLoopRig rig(100000);
+    rig.loop->start();
+    rig.loop->go();
+    daemon::LoopCommands ctl(*rig.loop, *rig.recorder, rig.cfg, "{}");
+    wait_ticks(*rig.loop, 100);
+    REQUIRE(ctl.gains_set({{"lambda", "18"}}).ok);
+    const daemon::Reply second = ctl.gains_set({{"eta", "12"}});
+    REQUIRE(second.ok);
+    CHECK(second.data["gains"]["lambda"].get<double>() == 18.0);
+    const daemon::Reply st = ctl.status();
+    CHECK(st.data["gains"]["lambda"].get<double>() == 18.0);
+    CHECK(st.data["gains"]["eta"].get<double>() == 12.0);
+    rig.loop->request_stop();
+    rig.loop->join();
+    // The loop's controllers hold both too.
+    CHECK(rig.pipe->gains().lambda == 18.0);
+    CHECK(rig.pipe->gains().eta == 12.0);
+    CHECK(rig.pipe->controller(control::ControllerKind::Smc)->gains().lambda == 18.0);
+}
+
+TEST_CASE("while ARMED a gain step beyond a factor of 2 is refused, in IDLE it is applied") {
+    test::SimLoopRig rig(100000);
+    rig.loop->start();
+    rig.loop->go();
+    daemon::LoopCommands ctl(*rig.loop, *rig.recorder, rig.cfg, "{}");
+    wait_ticks(*rig.loop, 100);  // armed (arm_when_ready)
+    const daemon::Reply big = ctl.gains_set({{"lambda", "25"}});  // 10 -> 25
+    CHECK_FALSE(big.ok);
+    CHECK_THAT(big.error, Catch::Contains("at most 2x per step"));
+    CHECK_FALSE(ctl.gains_set({{"switching", "sign"}}).ok);
+    CHECK(ctl.gains().lambda == rig.cfg.gains.lambda);  // nothing changed
+    CHECK(ctl.gains_set({{"lambda", "18"}}).ok);        // steps are fine
+    CHECK(ctl.gains_set({{"lambda", "25"}}).ok);
+    CHECK(ctl.disarm().ok);
+    CHECK(ctl.gains_set({{"lambda", "100"}}).ok);       // IDLE: any valid gain
+    rig.loop->request_stop();
+    rig.loop->join();
+    CHECK(rig.pipe->gains().lambda == 100.0);
+}
+
 TEST_CASE("the controller can be changed in IDLE only, and arm/disarm/reset answer honestly") {
     test::SimLoopRig rig(100000);
     rig.loop->start();
     rig.loop->go();
-    daemon::DaemonControl ctl(*rig.loop, *rig.recorder, rig.cfg, "{}");
+    daemon::LoopCommands ctl(*rig.loop, *rig.recorder, rig.cfg, "{}");
     wait_ticks(*rig.loop, 100);  // armed (arm_when_ready)
     CHECK_THAT(ctl.controller("smc").error, Catch::Contains("IDLE only"));
     CHECK_FALSE(ctl.reset().ok);  // not in FAULT

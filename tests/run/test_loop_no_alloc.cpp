@@ -25,10 +25,13 @@ TEST_CASE("thousands of loop iterations, with commands and telemetry, allocate n
     c.kind = daemon::LoopCommand::Kind::SetGains;
     c.gains = rig.cfg.gains;
     c.gains.lambda = 12.0;
+    c.id = 1;  // ids increase strictly (the loop claims each once)
     REQUIRE(rig.loop->post(c));
     c.kind = daemon::LoopCommand::Kind::Disarm;
+    c.id = 2;
     REQUIRE(rig.loop->post(c));
     c.kind = daemon::LoopCommand::Kind::Arm;
+    c.id = 3;
     REQUIRE(rig.loop->post(c));
     while (rig.loop->ticks() < t0 + 3000) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     const std::size_t allocs = guard.allocations();

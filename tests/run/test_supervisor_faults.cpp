@@ -3,8 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include "suspd/config/scenario.hpp"
-#include "suspd/daemon/pipeline.hpp"
-#include "suspd/daemon/sim_run.hpp"
+#include "suspd/config/sim_bench.hpp"
+#include "suspd/realtime/pipeline.hpp"
+#include "suspd/offline/sim_run.hpp"
 
 using namespace suspd;
 using daemon::FaultCause;
@@ -25,19 +26,16 @@ struct Rig {
         config::ScenarioOptions o;
         o.sets = {{"sensors.level", level}};
         sc = config::load_scenario("paper-bump", o);
-        drivers::SimDaqConfig dc = daemon::sim_daq_config(sc, sc.control_rate_hz);
+        drivers::SimDaqConfig dc = config::sim_daq_config(sc, sc.control_rate_hz);
         dc.faults = std::move(faults);
         daq = std::make_unique<drivers::SimDaq>(dc, config::make_road(sc.road));
-        map = daemon::sim_channel_map(sc);
+        map = config::sim_channel_map(sc);
         map.zero_samples = 50;
         daq->open(map);
-        daemon::PipelineSpec spec;
-        spec.rate_hz = sc.control_rate_hz;
-        spec.estimator = sc.estimator;
+        daemon::PipelineSpec spec = daemon::pipeline_spec(sc, control::ControllerKind::SmcNdob);
+        spec.zero = true;
         spec.supervisor = lim;
         spec.supervisor.rattle_space = sc.plant.xR;
-        spec.model = config::design_model(sc.plant);
-        spec.gains = sc.gains;
         pipe = std::make_unique<daemon::Pipeline>(*daq, map, spec);
         tick = &pipe->tick();
         ctrl = pipe->controller(control::ControllerKind::SmcNdob);
@@ -93,9 +91,9 @@ TEST_CASE("a read error faults: daq_error") {
     check_fault_tick(rig.run_until_fault(3000), FaultCause::DaqError, 0.8);
 }
 
-TEST_CASE("a stuck accelerometer faults after stuck_ticks: stuck_sensor") {
+TEST_CASE("a stuck accelerometer faults after stuck_s: stuck_sensor") {
     config::SupervisorLimits lim;
-    lim.stuck_ticks = 200;
+    lim.stuck_s = 0.2;  // 200 ticks at 1 kHz
     Rig rig({fault(Kind::Stuck, drivers::Signal::Accel, 1.0, 2.0)}, lim);
     // The code repeats from t = 1.0 s; the 200th repeat is at 1.2 s.
     check_fault_tick(rig.run_until_fault(4000), FaultCause::StuckSensor, 1.2);
@@ -138,7 +136,7 @@ TEST_CASE("consecutive overruns fault: overruns") {
 
 TEST_CASE("a valve saturated too long faults: valve_saturated") {
     config::SupervisorLimits lim;
-    lim.max_saturated_ticks = 50;
+    lim.max_saturated_s = 0.05;  // 50 ticks at 1 kHz
     lim.acc_limit = 1e6;  // the chatter shakes the chassis: judge saturation alone here
     lim.deflection_frac = 2.0;
     // eta = 2000 m/s^2 through sign switching saturates the valve every tick.
@@ -169,4 +167,43 @@ TEST_CASE("FAULT is latched until reset, and reset returns to IDLE with the safe
     CHECK(idle.state == LoopState::Idle);
     CHECK(idle.u_out == Approx(kSafe).margin(20.0 / 65535));
     CHECK(rig.tick->arm(nullptr));
+}
+
+TEST_CASE("a gap beyond max_gap_s while ARMED faults at once: stall") {
+    config::SupervisorLimits lim;  // max_gap_s = 0.005 s: 5 periods at 1 kHz
+    Rig rig({}, lim);
+    for (std::uint64_t k = 0; k < 100; ++k) {
+        rig.tick->run(k, 0, 0);
+        if (k == 60) REQUIRE(rig.tick->arm(rig.ctrl));
+    }
+    // 3 slots missed: 4 periods between two ticks, tolerated.
+    CHECK(rig.tick->run(100, 0, 1, 3).state == LoopState::Armed);
+    // The process was frozen for 1.5 s (SIGSTOP): the valve held one voltage meanwhile and
+    // the observer's state is stale. FAULT and the safe voltage in that very tick.
+    const auto& r = rig.tick->run(101, 0, 1, 1500);
+    CHECK(r.missed == 1500);
+    check_fault_tick(r, FaultCause::Stall, 0.101);
+}
+
+TEST_CASE("a long gap while IDLE does not fault, the estimator starts afresh and arming works") {
+    Rig rig({}, {});
+    for (std::uint64_t k = 0; k < 100; ++k) rig.tick->run(k, 0, 0);
+    const auto& r = rig.tick->run(100, 0, 1, 1500);
+    CHECK(r.state == LoopState::Idle);
+    CHECK(r.fault == FaultCause::None);
+    rig.tick->run(101, 0, 0);
+    CHECK(rig.tick->arm(rig.ctrl));
+}
+
+TEST_CASE("supervisor durations are seconds: the same limit at 1 kHz and 4 kHz") {
+    config::SupervisorLimits lim;
+    lim.max_gap_s = 0.01;
+    daemon::Supervisor at1k(lim, 1000.0), at4k(lim, 4000.0);
+    // 10 ms is 10 periods at 1 kHz (9 missed slots), 40 periods at 4 kHz (39 missed).
+    CHECK_FALSE(at1k.long_gap(8));
+    CHECK(at1k.long_gap(9));
+    CHECK_FALSE(at4k.long_gap(38));
+    CHECK(at4k.long_gap(39));
+    CHECK(at4k.check_gap(39, true) == FaultCause::Stall);
+    CHECK(at4k.check_gap(39, false) == FaultCause::None);
 }

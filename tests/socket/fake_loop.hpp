@@ -1,20 +1,22 @@
-// A LoopControl that records every call and answers as told: the control socket's tests
+// A CommandHandler that records every call and answers as told: the control socket's tests
 // drive the real protocol and server against it.
 #pragma once
+#include <chrono>
 #include <map>
 #include <mutex>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
-#include "suspd/daemon/loop_control.hpp"
+#include "suspd/protocol/command_handler.hpp"
 
 namespace suspd::test {
 
 using daemon::Reply;
 
-class FakeLoop : public daemon::LoopControl {
+class FakeLoop : public daemon::CommandHandler {
 public:
     // What status() returns: the shape loop_control.hpp documents.
     static nlohmann::json status_data() {
@@ -51,23 +53,47 @@ public:
         if (r.ok && r.data.is_null()) r.data = status_data();
         return r;
     }
-    Reply arm() override { return call("arm", ""); }
-    Reply disarm() override { return call("disarm", ""); }
-    Reply reset() override { return call("reset", ""); }
-    Reply controller(const std::string& name) override { return call("controller", " " + name); }
-    Reply gains_set(const std::map<std::string, std::string>& kv) override {
+    Reply arm(const daemon::Origin& o) override { return call("arm", "", o); }
+    Reply disarm(const daemon::Origin& o) override { return call("disarm", "", o); }
+    Reply reset(const daemon::Origin& o) override { return call("reset", "", o); }
+    Reply controller(const std::string& name, const daemon::Origin& o) override {
+        return call("controller", " " + name, o);
+    }
+    Reply gains_set(const std::map<std::string, std::string>& kv, const daemon::Origin& o) override {
         std::string args;
         for (const auto& [k, v] : kv) args += " " + k + "=" + v;
-        return call("gains_set", args);
+        return call("gains_set", args, o);
     }
-    Reply gains_load(const std::string& file) override { return call("gains_load", " " + file); }
-    Reply record_start(const std::string& file) override { return call("record_start", " " + file); }
-    Reply record_stop() override { return call("record_stop", ""); }
+    Reply gains_load(const std::string& file, const daemon::Origin& o) override {
+        return call("gains_load", " " + file, o);
+    }
+    Reply record_start(const std::string& file, const daemon::Origin& o) override {
+        return call("record_start", " " + file, o);
+    }
+    Reply record_stop(const daemon::Origin& o) override { return call("record_stop", "", o); }
+
+    // Make `method` take this long before answering (a slow disk, a stalled loop).
+    void delay(const std::string& method, std::chrono::milliseconds d) {
+        std::lock_guard lock(m_);
+        delays_[method] = d;
+    }
+    // Who asked, for the last call that had an origin.
+    std::string last_origin() const {
+        std::lock_guard lock(m_);
+        return last_origin_;
+    }
 
 private:
-    Reply call(const std::string& method, const std::string& args) {
+    Reply call(const std::string& method, const std::string& args, const daemon::Origin& o = {}) {
+        std::chrono::milliseconds wait{0};
+        {
+            std::lock_guard lock(m_);
+            if (const auto d = delays_.find(method); d != delays_.end()) wait = d->second;
+        }
+        std::this_thread::sleep_for(wait);  // outside the lock: other calls go on meanwhile
         std::lock_guard lock(m_);
         calls_.push_back(method + args);
+        if (method != "status") last_origin_ = o.who;
         if (const auto t = throws_.find(method); t != throws_.end()) {
             if (t->second.empty()) throw 42;
             throw std::runtime_error(t->second);
@@ -80,6 +106,8 @@ private:
     std::vector<std::string> calls_;
     std::map<std::string, Reply> answers_;
     std::map<std::string, std::string> throws_;
+    std::map<std::string, std::chrono::milliseconds> delays_;
+    std::string last_origin_;
 };
 
 }  // namespace suspd::test

@@ -7,7 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "fake_loop.hpp"
-#include "suspd/daemon/control_protocol.hpp"
+#include "suspd/protocol/control_protocol.hpp"
 
 using nlohmann::json;
 using suspd::daemon::build_request;
@@ -44,7 +44,7 @@ std::string usage_error(const std::vector<std::string>& words) {
 
 }  // namespace
 
-TEST_CASE("dispatch calls the matching LoopControl method for every command", "[socket][protocol]") {
+TEST_CASE("dispatch calls the matching CommandHandler method for every command", "[socket][protocol]") {
     FakeLoop loop;
     SECTION("status returns the loop's status object") {
         const Reply r = dispatch(loop, R"({"cmd":"status"})");

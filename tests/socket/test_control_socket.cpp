@@ -12,8 +12,9 @@
 
 #include "fake_loop.hpp"
 #include "socket_helpers.hpp"
-#include "suspd/daemon/control_protocol.hpp"
-#include "suspd/daemon/control_socket.hpp"
+#include "suspd/protocol/control_protocol.hpp"
+#include "suspd/service/control_socket.hpp"
+#include "suspd/protocol/control_client.hpp"
 
 using namespace std::chrono_literals;
 using nlohmann::json;

@@ -10,7 +10,7 @@
 
 #include "fake_loop.hpp"
 #include "socket_helpers.hpp"
-#include "suspd/daemon/control_socket.hpp"
+#include "suspd/service/control_socket.hpp"
 
 extern char** environ;
 

@@ -38,8 +38,11 @@ struct SimSettings {
 };
 
 struct DaemonConfig {
-    std::string file;
-    std::string text;           // the file as read (goes into every recording's header)
+    std::string file;           // the file loaded (SIGHUP reloads it)
+    std::vector<std::string> files;  // it and what it `extends:`, the extending file first
+    // The effective config as YAML: the files merged, --set applied, gains_file resolved
+    // (goes into every recording's header; comments are not kept).
+    std::string text;
     std::string backend = "comedi";
     drivers::ChannelMap channels{};
     LoopSettings loop{};
@@ -53,12 +56,15 @@ struct DaemonConfig {
     SimSettings sim{};
 };
 
-// Throws ConfigError with file:line:col, key and allowed range.
+// Throws ConfigError with file:line:col, key and allowed range, and nothing else.
+// `extends: FILE` (relative to the file saying it) starts from another daemon config:
+// mappings merge key by key, the extending file's keys win, lists are replaced whole.
 DaemonConfig load_daemon_config(const std::string& path, const std::vector<Override>& sets = {});
 // Re-reads only the gains (SIGHUP): from gains_file if set, else the config file's `gains:`.
 control::Gains reload_gains(const DaemonConfig& cfg);
 // Validates gains given as key=value strings (socket `gains set`) on top of `base`;
-// the error names the key and the allowed range, exactly like the files.
+// the error names the key and the allowed range, exactly like the files. Table-driven
+// (control/gain_table.hpp): a new gain needs no change here.
 control::Gains apply_gain_overrides(const control::Gains& base, const std::vector<Override>& kv);
 
 }  // namespace suspd::config

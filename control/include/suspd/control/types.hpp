@@ -27,13 +27,14 @@ struct ValveRange {
 // Optional adaptive switching gain: eta' = kappa*|S| - leakage*(eta - eta_min), clamped.
 struct AdaptiveGain {
     bool enabled = false;
-    double kappa = 50.0;     // 1/(m/s) per s
+    double kappa = 50.0;     // 1/s^2: (m/s^2 per s) per m/s of |S|
     double leakage = 0.5;    // 1/s
     double eta_min = 5.0;    // m/s^2
     double eta_max = 60.0;   // m/s^2
 };
 
-// Gains of Section 4.1 and the switching choice. Eq. (31): lambda, v, eta > 0.
+// Gains of Section 4.1 and the switching choice. Eq. (31): lambda, v, eta > 0. Keys, units,
+// bounds and help of every field: gain_table.hpp (add a field there too).
 struct Gains {
     double lambda = 10.0;   // 1/s, sliding surface slope, Eq. (26)
     double eta = 20.0;      // m/s^2, switching gain, Eq. (30)

@@ -4,13 +4,15 @@
 
 namespace suspd::drivers {
 
+// Other (AREF_OTHER) selects the M-series' internal calibration source: check_channel_map refuses it.
 enum class Aref { Ground, Common, Diff, Other };
 
 // A position read by a quadrature encoder on one of the card's counters (X4).
 struct CounterInput {
     int counter = 0;            // 0 or 1 (the 6229 has two)
     int pfi_a = 8, pfi_b = 10;  // PFI pins of the A/B phases
-    int pfi_z = -1;             // index pin, -1 for none
+    int pfi_z = -1;             // index pin: must stay -1 (check_channel_map refuses an index,
+                                // which would reload the count every drum turn)
     double m_per_count = 1.0e-5;
     int direction = 1;          // +1 or -1
 };
@@ -43,6 +45,10 @@ struct ChannelMap {
     std::string device = "/dev/comedi0";
     std::string board = "pci-6229";
     std::string calibration_file;  // empty: comedilib's default path for the device
+    // comedi_lock every subdevice used (AI, AO, counters, PFI) for as long as the device is
+    // open. Only a loopback test rig whose second process must reach the same AI/AO
+    // (comedi_test + tests/vm/bench_emulator) turns it off; open() then warns.
+    bool lock_subdevices = true;
     PositionChannel chassis{}, wheel{}, road{};
     AnalogInput accel{};        // gain = 1 / (sensitivity in V/(m/s^2))
     ValveChannel valve{};

@@ -26,6 +26,11 @@ struct ComediApi {
     int (*get_n_channels)(ComediHandle h, unsigned sub);
     int (*get_n_ranges)(ComediHandle h, unsigned sub, unsigned chan);
     lsampl_t (*get_maxdata)(ComediHandle h, unsigned sub, unsigned chan);
+    // comedi_lock / comedi_unlock: 0, or -1 with errno (EBUSY: locked by another open file,
+    // or by this one already). While a subdevice is locked, the kernel refuses every
+    // instruction on it from any other open file with EACCES; comedi_close releases it.
+    int (*lock)(ComediHandle h, unsigned sub);
+    int (*unlock)(ComediHandle h, unsigned sub);
     // Counter set-up (INSN_CONFIG wrappers) and single writes.
     int (*reset)(ComediHandle h, unsigned sub);
     int (*data_write)(ComediHandle h, unsigned sub, unsigned chan, unsigned range, unsigned aref,
@@ -34,7 +39,8 @@ struct ComediApi {
     int (*set_other_source)(ComediHandle h, unsigned sub, unsigned chan, unsigned other, unsigned source);
     int (*set_counter_mode)(ComediHandle h, unsigned sub, unsigned chan, unsigned mode);
     int (*arm)(ComediHandle h, unsigned sub, unsigned source);
-    // One ioctl for a whole list of instructions; returns how many completed, or -1.
+    // One ioctl for a whole list of instructions; returns how many completed (all of them),
+    // or -1 with errno of the first failing one (ETIME: an AI conversion timed out).
     int (*do_insnlist)(ComediHandle h, comedi_insnlist* list);
     // Soft calibration. The default path is malloc'd: release it with std::free.
     char* (*get_default_calibration_path)(ComediHandle h);

@@ -8,6 +8,7 @@
 
 #include "suspd/drivers/comedi_api.hpp"
 #include "suspd/drivers/daq.hpp"
+#include "suspd/drivers/valve_stage.hpp"
 
 namespace suspd::drivers {
 
@@ -23,33 +24,41 @@ public:
 
     const char* backend() const noexcept override { return "comedi"; }
 
-    // \note Not real-time safe. Opens map.device, checks the board, finds the subdevices,
-    // loads the calibration, configures the counters (X4 quadrature), preallocates the
-    // tick's instruction list, then writes the safe voltage. Throws DaqError (nothing
-    // written to the valve) on any failure.
+    // \note Not real-time safe. Opens map.device, checks the board, finds the subdevices and
+    // locks them (comedi_lock on AI, AO, both counters and PFI, before any instruction reaches
+    // the card; not if map.lock_subdevices is false), loads the calibration, configures the
+    // counters (X4 quadrature, no index), preallocates the tick's instruction list, then writes
+    // the safe voltage. Throws DaqError on any failure; when a subdevice is locked by another
+    // process (EBUSY), nothing at all was written.
     void open(const ChannelMap& map) override;
-    // \note Not real-time safe. Writes the safe voltage, then closes the device.
+    // \note Not real-time safe. Writes the safe voltage, unlocks, then closes the device.
     void close() noexcept override;
     const AiSlots& ai_slots() const noexcept override { return slots_; }
 
-    // \note Real-time: one comedi_do_insnlist holding every AI channel and counter.
+    // \note Real-time: one comedi_do_insnlist holding every AI channel and counter. ETIME
+    // (an AI conversion timed out) is Timeout, any other failure ReadError; last_errno() says.
     Status read(RawInputs& out) noexcept override;
-    // \note Real-time: one comedi_data_write of the valve code (range clamp, slew limit,
-    // AO polynomial, code clamped to [0, maxdata]). A non-finite command writes safe.
+    // \note Real-time: one comedi_data_write of the valve code (the ValveStage: range clamp,
+    // slew limit, non-finite -> safe; then the AO polynomial, code clamped to [0, maxdata]).
     Status write(double valve_volts) noexcept override;
     // \note Real-time and async-exit safe: one comedi_data_write of the precomputed safe code.
     Status safe() noexcept override;
-    double last_written() const noexcept override { return last_v_; }
+    double last_written() const noexcept override { return valve_.last(); }
+    bool valve_clamped() const noexcept override { return valve_.clamped(); }
+    // errno of the last failed read/write (0 if none; EIO for a short list count).
+    int last_errno() const noexcept override { return errno_; }
 
     // Calibration fall-backs etc. found by open(), for the daemon to log.
-    const std::vector<std::string>& warnings() const noexcept { return warnings_; }
-    // errno of the last failed read/write (0 if none).
-    int last_errno() const noexcept { return errno_; }
+    const std::vector<std::string>& warnings() const noexcept override { return warnings_; }
+    const ValveStage& valve_stage() const noexcept { return valve_; }
+    // The subdevices open() locked, in locking order (AI, AO, counters, PFI).
+    const std::vector<int>& locked_subdevices() const noexcept { return locked_; }
     bool is_open() const noexcept { return open_.load(std::memory_order_relaxed); }
     const std::string& board_name() const noexcept { return board_; }
     // Instructions in the tick's list (#AI slots + #counters used).
     int insn_count() const noexcept { return static_cast<int>(list_.n_insns); }
-    // The code the valve's AO polynomial gives for a voltage, clamped to [0, maxdata].
+    // \note Real-time: the code the valve's AO polynomial gives for a voltage, clamped to
+    // [0, maxdata].
     lsampl_t valve_code(double volts) const noexcept;
 
 private:
@@ -57,11 +66,14 @@ private:
 
     // Set-up steps of open() (comedi_setup.cpp); each throws DaqError naming what to do.
     void find_subdevices(ComediHandle h, const ChannelMap& map);
+    void lock_subdevices(ComediHandle h, const ChannelMap& map);
     void check_ranges(ComediHandle h, const ChannelMap& map);
     void load_calibration(ComediHandle h, const ChannelMap& map);
-    void configure_counter(ComediHandle h, int counter, const char* signal, int pfi_a, int pfi_b,
-                           int pfi_z);
+    // X4 quadrature on A/B; the index (Z) input is always disabled (check_channel_map refuses
+    // one: a cable-encoder drum fires it every turn).
+    void configure_counter(ComediHandle h, int counter, const char* signal, int pfi_a, int pfi_b);
     void build_insn_list(const ChannelMap& map);
+    void unlock_and_close(ComediHandle h) noexcept;
     void close_handle() noexcept;
 
     ComediApi api_;
@@ -71,8 +83,9 @@ private:
     std::string device_, board_;
     std::vector<std::string> warnings_;
 
-    int ai_sub_ = -1, ao_sub_ = -1;
+    int ai_sub_ = -1, ao_sub_ = -1, pfi_sub_ = -1;
     std::array<int, 2> counter_sub_{-1, -1};
+    std::vector<int> locked_;  // capacity reserved by the constructor
     std::array<bool, 2> counter_used_{false, false};
     AiSlots slots_{};
 
@@ -80,9 +93,8 @@ private:
     unsigned ao_chan_ = 0, ao_range_ = 0;
     lsampl_t ao_maxdata_ = 65535;
     Poly ao_poly_{};            // volts -> code
-    double v_min_ = 0.0, v_max_ = 10.0, safe_v_ = 0.0, max_step_ = 0.0;
+    ValveStage valve_{};
     lsampl_t safe_code_ = 0;
-    double last_v_ = 0.0;
 
     // The tick's instruction list and the data it reads into (preallocated at open()).
     std::array<comedi_insn, kMaxInsns> insns_{};

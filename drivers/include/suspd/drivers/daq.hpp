@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "suspd/drivers/channel_map.hpp"
 
@@ -17,12 +18,13 @@ struct RawInputs {
     std::int64_t t_ns = 0;                   // backend's timestamp of the read (ns)
 };
 
+// Recorded as a uint8 (`daq_status`): the numbers never change.
 enum class Status : std::uint8_t {
     Ok = 0,
-    ReadError,   // the read ioctl failed (errno kept by the backend)
-    ShortRead,   // fewer instructions completed than queued
-    WriteError,
-    NotOpen,
+    ReadError = 1,   // the read failed (errno in Daq::last_errno())
+    Timeout = 2,     // an AI conversion timed out (ETIME from the read ioctl)
+    WriteError = 3,  // the valve write failed (errno in Daq::last_errno())
+    NotOpen = 4,
 };
 const char* to_string(Status s) noexcept;
 
@@ -76,6 +78,16 @@ public:
     virtual Status safe() noexcept = 0;
     // The voltage last written (what the valve is being driven with).
     virtual double last_written() const noexcept = 0;
+    // \note Real-time: the last write's command lay outside the valve's range and was clamped
+    // (the valve saturated); false after safe() and for a non-finite command.
+    virtual bool valve_clamped() const noexcept { return false; }
+    // \note Real-time: errno of the last failed read/write (0 if none, or for a backend
+    // without one).
+    virtual int last_errno() const noexcept { return 0; }
+
+    // --- non-real-time side ---
+    // What open() fell back on (e.g. no calibration file), for the caller to log; empty by default.
+    virtual const std::vector<std::string>& warnings() const noexcept;
 };
 
 }  // namespace suspd::drivers

@@ -11,6 +11,7 @@
 
 #include "suspd/drivers/daq.hpp"
 #include "suspd/drivers/sim_faults.hpp"
+#include "suspd/drivers/valve_stage.hpp"
 #include "suspd/sim/plant.hpp"
 #include "suspd/sim/road.hpp"
 #include "suspd/sim/sensors.hpp"
@@ -50,13 +51,15 @@ public:
     // open), then samples every sensor. ReadError while a ReadError fault is active, and for
     // good once the plant has blown up (plant_ok() false).
     Status read(RawInputs& out) noexcept override;
-    // \note Real-time: range clamp, the map's slew limit per control period, DAC quantisation.
-    // A non-finite command writes the safe voltage.
+    // \note Real-time: the ValveStage (range clamp, the map's slew limit per control period,
+    // non-finite -> safe), then DAC quantisation.
     Status write(double valve_volts) noexcept override;
     // \note Real-time and async-exit safe.
     Status safe() noexcept override;
     // The quantised voltage last written to the (simulated) AO channel.
-    double last_written() const noexcept override { return last_v_; }
+    double last_written() const noexcept override { return valve_stage_.last(); }
+    bool valve_clamped() const noexcept override { return valve_stage_.clamped(); }
+    const ValveStage& valve_stage() const noexcept { return valve_stage_; }
 
     void set_truth_observer(TruthObserver f, void* ctx) noexcept {
         observer_ = f;
@@ -119,9 +122,8 @@ private:
     std::array<std::uint32_t, kSignals> prev_raw_{};
     bool have_prev_ = false;
 
-    double v_min_ = 0.0, v_max_ = 10.0, safe_v_ = 0.0, max_step_ = 0.0;
-    double last_v_ = 0.0;  // quantised, last written
-    double valve_ = 0.0;   // what the plant is driven with
+    ValveStage valve_stage_{};  // last(): quantised, last written
+    double valve_ = 0.0;        // what the plant is driven with
 
     TruthObserver observer_ = nullptr;
     void* observer_ctx_ = nullptr;

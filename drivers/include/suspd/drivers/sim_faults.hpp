@@ -20,6 +20,7 @@ struct Fault {
         NoiseBurst,   // Gaussian noise of RMS `magnitude` (engineering units) is added
         ValveStuck,   // the valve ignores writes: the plant keeps the last value
         LateTick,     // read() sleeps `magnitude` seconds, once
+        Crash,        // read() raises SIGSEGV on the loop thread, once: proves the fatal-signal path
     };
     Kind kind = Kind::Stuck;
     Signal signal = Signal::Chassis;  // for Stuck, NanCode, OutOfRange, Counter*, NoiseBurst

@@ -1,0 +1,15 @@
+// The gain set as one line of text, from the gain table (control/gain_table.hpp).
+#pragma once
+#include <string>
+
+#include "suspd/control/types.hpp"
+
+namespace suspd::config {
+
+// Every field in table order, "key=value" separated by single spaces: numbers as %g,
+// flags true/false, choices by name, e.g. "lambda=10 eta=20 v1=2 v2=2 switching=sat
+// phi=0.1 d1dot_tau=0.01 adaptive.enabled=false adaptive.kappa=50 ...". For event texts
+// and logs; `apply_gain_overrides` accepts the same pairs back (%g keeps 6 digits).
+std::string gains_summary(const control::Gains& g);
+
+}  // namespace suspd::config

@@ -1,0 +1,25 @@
+// What `suspd safe-output` (the unit's ExecStopPost=, run after a crash) needs of the
+// config, and nothing more: the device, the valve's AO channel, range and safe voltage,
+// the calibration file, the backend and the socket (for the instance lock). Read
+// leniently: the rest of the file may be invalid — a gains file edited badly while the
+// daemon ran must not stop the valve from being made safe.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "suspd/drivers/safe_write.hpp"
+
+namespace suspd::config {
+
+struct SafeOutputConfig {
+    std::string backend = "comedi";
+    drivers::SafeOutputSpec spec{"/dev/comedi0", -1, 0, 0, 5.0, "", false};
+    std::string socket_path = "/run/suspd/control.sock";
+    // What could not be read (the default kept instead), each naming file:line and key.
+    std::vector<std::string> warnings;
+};
+
+// Never throws: a part that cannot be read keeps the bench default and adds a warning.
+SafeOutputConfig load_safe_output_config(const std::string& path) noexcept;
+
+}  // namespace suspd::config

@@ -1,0 +1,69 @@
+#include "suspd/config/safe_output_config.hpp"
+
+#include "config_tree.hpp"
+
+namespace suspd::config {
+
+using detail::Range;
+using detail::Reader;
+
+namespace {
+
+// Reads one value with `read`, keeping the default (and saying so) when it cannot be read.
+template <class F>
+void lenient(SafeOutputConfig& out, F&& read) noexcept {
+    try {
+        read();
+    } catch (const std::exception& e) {
+        try {
+            out.warnings.push_back(std::string(e.what()) + "; using the default");
+        } catch (...) {
+        }
+    }
+}
+
+}  // namespace
+
+SafeOutputConfig load_safe_output_config(const std::string& path) noexcept {
+    SafeOutputConfig c;
+    detail::ConfigTree tree;
+    try {
+        tree = detail::load_config_tree(path);
+    } catch (const std::exception& e) {
+        lenient(c, [&] { throw std::runtime_error(std::string(e.what()) + ": every value"); });
+        return c;
+    }
+    const std::string file = tree.files.empty() ? path : tree.files.front();
+    // Each section is reached separately: one unreadable part does not hide the others.
+    auto sub = [&](std::initializer_list<const char*> keys) {
+        YAML::Node n = tree.root;
+        std::string p;
+        for (const char* k : keys) {
+            // reset(), not operator=: assigning a yaml-cpp Node writes into the node it refers to.
+            const YAML::Node cur = n;  // const: a missing key must not be inserted
+            n.reset(cur && cur.IsMap() ? cur[k] : YAML::Node());
+            if (!p.empty()) p += '.';
+            p += k;
+        }
+        return Reader(n, file, p, tree.origins);
+    };
+    lenient(c, [&] {
+        Reader daq = sub({"daq"});
+        c.backend = daq.choice("backend", c.backend, {"comedi", "sim"});
+    });
+    lenient(c, [&] { c.spec.device = sub({"daq"}).string("device", c.spec.device); });
+    lenient(c, [&] { c.spec.calibration_file = sub({"daq"}).string("calibration_file", c.spec.calibration_file); });
+    lenient(c, [&] { c.socket_path = sub({"socket"}).string("path", c.socket_path); });
+    lenient(c, [&] {
+        Reader v = sub({"channels", "valve"});
+        c.spec.channel = static_cast<int>(v.integer("channel", c.spec.channel, 0, 31));
+        c.spec.range = static_cast<int>(v.integer("range", c.spec.range, 0, 15));
+        const double lo = v.number("v_min", 0.0, Range::closed(-10, 10), "V");
+        const double hi = v.number("v_max", 10.0, Range::closed(-10, 10), "V");
+        const double bias = v.number("bias", 5.0, Range::closed(lo, hi), "V");
+        c.spec.safe_v = v.number("safe", bias, Range::closed(lo, hi), "V");
+    });
+    return c;
+}
+
+}  // namespace suspd::config

@@ -1,0 +1,38 @@
+// suspd: parse the command line and hand over to the subcommand.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+    using namespace suspd::daemon;
+    CLI::App app{"suspd: active-suspension controller for the pneumatic quarter-car bench"};
+    app.require_subcommand(1);
+    SimArgs sim;
+    RunArgs run;
+    SafeOutputArgs safe;
+    add_sim_command(app, sim);
+    add_run_command(app, run);
+    add_safe_output_command(app, safe);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : kExitBadInput;
+    }
+    // What escapes a subcommand still ends the process in order (destructors run, so a
+    // running loop stops on a safe tick), with a message rather than std::terminate.
+    try {
+        if (app.got_subcommand("sim")) return run_sim_command(sim);
+        if (app.got_subcommand("run")) return run_run_command(run);
+        if (app.got_subcommand("safe-output")) return run_safe_output_command(safe);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "suspd: %s\n", e.what());
+        return kExitRunFailed;
+    } catch (...) {
+        std::fprintf(stderr, "suspd: unknown exception\n");
+        return kExitRunFailed;
+    }
+    return kExitBadInput;
+}

@@ -1,0 +1,124 @@
+// suspctl: the operator's client for the running suspd, over its control socket.
+//
+//   suspctl [--socket PATH] [--timeout MS] status | arm | disarm | reset | controller NAME
+//           | gains set KEY=VALUE... | gains load FILE | record start FILE | record stop
+//
+// Exit codes: 0 done; 1 the daemon refused (its reason on stderr); 2 usage error, cannot
+// connect, no reply in time, or a reply that is not one.
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "suspd/protocol/control_protocol.hpp"
+#include "suspd/protocol/control_client.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRefused = 1;
+constexpr int kExitTrouble = 2;
+
+std::string pretty(const nlohmann::json& j) {
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using suspd::daemon::build_request;
+    CLI::App app{"suspctl: query and command the running suspd over its control socket"};
+    std::string socket_path = "/run/suspd/control.sock";
+    int timeout_ms = 2000;
+    app.add_option("--socket", socket_path, "Control socket of the daemon")
+        ->envname("SUSPD_SOCKET")
+        ->capture_default_str();
+    app.add_option("--timeout", timeout_ms, "Milliseconds to wait for the connection and for the reply")
+        ->check(CLI::Range(1, 600000))
+        ->capture_default_str();
+    app.require_subcommand(1, 1);
+
+    // Each subcommand records its words; build_request() validates them (one rule set,
+    // shared with the tests).
+    std::vector<std::string> words;
+    for (const char* simple : {"status", "arm", "disarm", "reset"}) {
+        static const std::map<std::string, std::string> help = {
+            {"status", "Print state, tick, gains, latency, overruns, drops and last fault as JSON"},
+            {"arm", "Arm the controller (IDLE -> ARMED)"},
+            {"disarm", "Disarm: the valve goes to its safe voltage"},
+            {"reset", "Clear a latched fault"}};
+        app.add_subcommand(simple, help.at(simple))->fallthrough()->callback([&words, simple] { words = {simple}; });
+    }
+    std::string name;
+    app.add_subcommand("controller", "Select the control law (passive | smc | smc-ndob; while IDLE)")
+        ->fallthrough()
+        ->callback([&] { words = {"controller", name}; })
+        ->add_option("NAME", name, "passive, smc or smc-ndob")
+        ->required();
+
+    CLI::App* gains = app.add_subcommand("gains", "Change the controller's gains")->fallthrough()->require_subcommand(1, 1);
+    std::vector<std::string> pairs;
+    gains->add_subcommand("set", "Set gains, validated like the gains file (e.g. lambda=12 eta=15)")
+        ->fallthrough()
+        ->callback([&] {
+            words = {"gains", "set"};
+            words.insert(words.end(), pairs.begin(), pairs.end());
+        })
+        ->add_option("KEY=VALUE", pairs, "KEY=VALUE pairs with the gains file's keys")
+        ->required();
+    std::string gains_file;
+    gains->add_subcommand("load", "Load a gains file (YAML), validated like the config")
+        ->fallthrough()
+        ->callback([&] { words = {"gains", "load", gains_file}; })
+        ->add_option("FILE", gains_file, "Gains file, as the daemon sees paths")
+        ->required();
+
+    CLI::App* record = app.add_subcommand("record", "Start or stop a recording")->fallthrough()->require_subcommand(1, 1);
+    std::string record_file;
+    record->add_subcommand("start", "Start recording to FILE (relative: in the daemon's recording dir)")
+        ->fallthrough()
+        ->callback([&] { words = {"record", "start", record_file}; })
+        ->add_option("FILE", record_file, "Recording file")
+        ->required();
+    record->add_subcommand("stop", "Stop the recording")->fallthrough()->callback([&] { words = {"record", "stop"}; });
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);  // prints help or the error
+        return rc == 0 ? kExitOk : kExitTrouble;
+    }
+
+    nlohmann::json request;
+    try {
+        request = build_request(words);
+    } catch (const suspd::daemon::UsageError& e) {
+        std::cerr << "suspctl: " << e.what() << "\n";
+        return kExitTrouble;
+    }
+
+    suspd::daemon::Reply reply;
+    try {
+        suspd::daemon::ControlClient client(socket_path, std::chrono::milliseconds(timeout_ms));
+        reply = suspd::daemon::parse_reply(client.request(suspd::daemon::encode_request(request)));
+    } catch (const std::exception& e) {
+        std::cerr << "suspctl: " << e.what() << "\n";
+        return kExitTrouble;
+    }
+
+    if (!reply.ok) {
+        std::cerr << "suspctl: " << request.value("cmd", std::string("request")) << " refused: " << reply.error << "\n";
+        return kExitRefused;
+    }
+    if (reply.data.is_null()) {
+        std::cout << "ok\n";
+    } else if (reply.data.is_string()) {
+        std::cout << reply.data.get<std::string>() << "\n";
+    } else {
+        std::cout << pretty(reply.data) << "\n";
+    }
+    return kExitOk;
+}

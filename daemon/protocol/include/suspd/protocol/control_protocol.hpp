@@ -1,0 +1,67 @@
+// The control socket's wire protocol: one request = one line of JSON, one reply = one
+// line of JSON. Both ends live here so that suspctl and the server cannot disagree.
+//
+//   requests  {"cmd":"status"} {"cmd":"arm"} {"cmd":"disarm"} {"cmd":"reset"}
+//             {"cmd":"controller","name":"smc"}
+//             {"cmd":"gains_set","values":{"lambda":"12","eta":"15"}}
+//             {"cmd":"gains_load","file":"/path"}
+//             {"cmd":"record_start","file":"/path"} {"cmd":"record_stop"}
+//   replies   {"ok":true,"data":...}  or  {"ok":false,"error":"..."}
+//
+// Unknown fields are refused (a typo must not be silently ignored). File paths travel
+// verbatim: the daemon decides what a relative path is relative to.
+//
+// \note None of this is real-time: it parses and allocates. It runs on the socket's
+// server thread and in suspctl.
+#pragma once
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "suspd/protocol/command_handler.hpp"
+
+namespace suspd::daemon {
+
+// ---- Server side
+
+// Parses one request line (without its '\n'; a trailing '\r' is tolerated), validates it
+// and calls the matching CommandHandler method. Every failure becomes ok:false with a message
+// naming what was wrong: malformed JSON, not an object, missing/unknown "cmd", a missing,
+// wrongly typed or unexpected field. An exception thrown by the CommandHandler becomes ok:false
+// carrying its what(). Never throws (short of std::bad_alloc while building the reply).
+Reply dispatch(CommandHandler& loop, const std::string& line, const Origin& from = Origin{});
+// Which queue a request line belongs on (the server answers status at once, keeps file
+// work apart from the loop commands, and puts disarm first). Never throws.
+enum class RequestLane { Immediate, Loop, LoopUrgent, Files };
+RequestLane request_lane(const std::string& line) noexcept;
+
+// The reply as one line of JSON, '\n'-terminated. Invalid UTF-8 in strings is replaced
+// (U+FFFD) rather than thrown on, so an echoed garbage byte cannot kill the server.
+std::string encode_reply(const Reply& reply);
+
+// ---- Client side
+
+// The command words of suspctl were not a valid request.
+class UsageError : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+// The request for suspctl's command words, e.g. {"gains","set","lambda=12","eta=15"} or
+// {"record","start","run1.rec"}. Throws UsageError naming what is wrong.
+nlohmann::json build_request(const std::vector<std::string>& words);
+
+// The request as one line of JSON, '\n'-terminated.
+std::string encode_request(const nlohmann::json& request);
+
+// Parses a reply line from the server. Throws std::runtime_error if it is not a reply
+// (not JSON, no boolean "ok", ok:false without a string "error").
+Reply parse_reply(const std::string& line);
+
+// Longest request line the server reads (bytes, without the '\n').
+inline constexpr std::size_t kMaxRequestBytes = 64 * 1024;
+
+}  // namespace suspd::daemon

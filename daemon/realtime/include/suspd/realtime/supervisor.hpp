@@ -1,0 +1,53 @@
+// The safety supervisor: runs inside the tick, before the write (DESIGN.md). Any
+// violation latches FAULT and the safe voltage in the same tick, with its cause.
+#pragma once
+#include <cstdint>
+
+#include "suspd/config/supervisor_limits.hpp"
+#include "suspd/control/estimator.hpp"
+#include "suspd/realtime/tick_record.hpp"
+#include "suspd/drivers/daq.hpp"
+#include "suspd/drivers/units.hpp"
+
+namespace suspd::daemon {
+
+using SupervisorLimits = config::SupervisorLimits;
+
+// What the supervisor looks at in one tick.
+struct SupervisorInput {
+    drivers::Status daq = drivers::Status::Ok;
+    const drivers::RawInputs* raw = nullptr;
+    const drivers::AiSlots* slots = nullptr;
+    const drivers::Engineering* eng = nullptr;
+    const control::Estimate* est = nullptr;
+    bool armed = false;
+    bool controller_ok = true;
+    bool saturated = false;
+    std::uint32_t consecutive_overruns = 0;
+};
+
+class Supervisor {
+public:
+    // The limits' durations become tick counts at `rate_hz`.
+    Supervisor(const SupervisorLimits& l, double rate_hz) noexcept;
+    // \note Real-time: part of the loop tick. Returns the first violated limit, or None.
+    FaultCause check(const SupervisorInput& in) noexcept;
+    // \note Real-time. Before the tick computes anything: `missed` slots went by since the
+    // last tick. While armed, a gap beyond max_gap_s is a Stall (the valve held one voltage
+    // and the observer's state went stale meanwhile); long_gap() says whether it was one.
+    FaultCause check_gap(std::uint32_t missed, bool armed) noexcept;
+    bool long_gap(std::uint32_t missed) const noexcept { return missed >= gap_ticks_; }
+    void reset() noexcept;
+    const SupervisorLimits& limits() const noexcept { return lim_; }
+
+private:
+    SupervisorLimits lim_;
+    int stuck_ticks_, saturated_limit_ticks_;
+    std::uint32_t gap_ticks_;
+    std::uint32_t last_acc_code_ = 0;
+    int same_acc_ticks_ = 0;
+    int saturated_ticks_ = 0;
+    int daq_errors_ = 0;
+};
+
+}  // namespace suspd::daemon

@@ -1,0 +1,203 @@
+#include "suspd/realtime/rt_loop.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include "suspd/realtime/gain_step.hpp"
+
+namespace suspd::daemon {
+
+namespace {
+constexpr std::int64_t kSnapshotEveryNs = 100'000'000;  // 10 status updates a second
+
+void set_error(LoopReply& r, const char* msg) noexcept {
+    std::strncpy(r.error, msg, sizeof r.error - 1);
+    r.error[sizeof r.error - 1] = '\0';
+}
+}  // namespace
+
+RtLoop::RtLoop(Pipeline& pipe, TickSink* sink, Clock& clock, const RtLoopOptions& opt)
+    : pipe_(pipe),
+      tick_(pipe.tick()),
+      daq_(pipe.daq()),
+      sink_(sink),
+      clock_(clock),
+      opt_(opt),
+      timer_(clock, static_cast<std::int64_t>(1e9 / opt.rate_hz + 0.5)) {}
+
+RtLoop::~RtLoop() {
+    request_stop();
+    if (thread_.joinable()) {
+        phase_.store(2, std::memory_order_release);
+        thread_.join();
+    }
+}
+
+RtReport RtLoop::start() {
+    thread_ = std::thread([this] { thread_main(); });
+    while (phase_.load(std::memory_order_acquire) < 1) std::this_thread::yield();
+    return report_;
+}
+
+void RtLoop::go() { phase_.store(2, std::memory_order_release); }
+
+void RtLoop::request_stop() noexcept { stop_.store(true, std::memory_order_release); }
+
+void RtLoop::join() {
+    go();  // a loop stopped before go() must still leave its wait
+    if (thread_.joinable()) thread_.join();
+}
+
+void RtLoop::thread_main() {
+    // Thread-level real-time set-up (memory locking is process-wide and done by the caller).
+    RtOptions ro;
+    ro.lock_memory = false;
+    ro.heap_reserve_kib = 0;
+    ro.stack_prefault_kib = opt_.stack_prefault_kib;
+    ro.fifo_priority = opt_.fifo_priority;
+    ro.cpus = opt_.cpus;
+    ro.check_preempt_rt = false;
+    report_ = apply_rt_setup(ro);
+    phase_.store(1, std::memory_order_release);
+    if (!wait_for_go()) {
+        daq_.safe();
+        return;
+    }
+    running_.store(true, std::memory_order_release);
+    ticking();
+    last_tick();
+    daq_.safe();
+    running_.store(false, std::memory_order_release);
+}
+
+bool RtLoop::wait_for_go() {
+    while (phase_.load(std::memory_order_acquire) < 2) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return !stop_.load(std::memory_order_acquire);
+}
+
+void RtLoop::ticking() {
+    timer_.start();
+    // A timed run ends on time, stalls included: its last tick is the one of slot N - 1.
+    const auto n = static_cast<std::uint64_t>(std::llround(opt_.duration_s * opt_.rate_hz));
+    last_slot_ = n > 0 ? n - 1 : 0;
+    while (!stop_.load(std::memory_order_acquire)) {
+        // The last tick of a timed run is the disarmed one of last_tick(): it writes safe.
+        if (n > 0 && timer_.next_slot() >= last_slot_) {
+            finished_.store(true, std::memory_order_release);
+            break;
+        }
+        const TickTiming tt = timer_.wait_next();
+        one_tick(tt, clock_.now_ns());
+    }
+}
+
+void RtLoop::one_tick(const TickTiming& tt, std::int64_t woke) noexcept {
+    // Commands take effect here, at a tick boundary, and are recorded with this tick.
+    LoopCommand cmd;
+    while (commands_.try_pop(cmd))
+        if (claim(cmd.id)) apply(cmd, tick_no_);
+
+    TickRecord rec = tick_.run(tick_no_, tt.deadline_ns, timer_.consecutive_overruns(), tt.missed);
+    if (!zeroed_.load(std::memory_order_relaxed) && tick_.zeroed()) {
+        zeroed_.store(true, std::memory_order_release);
+        if (opt_.arm_when_ready) tick_.arm(nullptr);
+    }
+    ++tick_no_;
+    ticks_.store(tick_no_, std::memory_order_release);
+    // The snapshot is O(1) (no percentiles here) and counted in this tick's compute time.
+    if (woke >= next_snapshot_) {
+        LoopSnapshot s;
+        fill_snapshot(s);
+        snapshots_.try_push(s);  // a full queue only means nobody is reading status
+        next_snapshot_ = woke + kSnapshotEveryNs;
+    }
+    const std::int64_t done = clock_.now_ns();
+    rec.latency_us = static_cast<float>(static_cast<double>(tt.latency_ns) * 1e-3);
+    rec.compute_us = static_cast<float>(static_cast<double>(done - woke) * 1e-3);
+    latency_.add(static_cast<double>(tt.latency_ns) * 1e-3);
+    compute_.add(static_cast<double>(done - woke) * 1e-3);
+    if (sink_ != nullptr) sink_->push(rec);
+}
+
+void RtLoop::last_tick() noexcept {
+    // Every way out of the loop leaves the valve at its safe voltage. One last tick,
+    // disarmed, writes it through the normal path, so the recording ends on it.
+    const TickTiming tt = timer_.wait_next();
+    tick_.disarm();
+    TickRecord rec = tick_.run(tick_no_, tt.deadline_ns, 0, tt.missed);
+    if (sink_ != nullptr) sink_->push(rec);
+    ++tick_no_;
+    ticks_.store(tick_no_, std::memory_order_release);
+}
+
+bool RtLoop::claim(std::uint64_t id) noexcept {
+    std::uint64_t prev = claimed_.load(std::memory_order_acquire);
+    while (prev < id)
+        if (claimed_.compare_exchange_weak(prev, id, std::memory_order_acq_rel)) return true;
+    return false;
+}
+
+void RtLoop::apply(const LoopCommand& c, std::uint64_t tick) noexcept {
+    LoopReply r;
+    r.id = c.id;
+    r.tick = tick;
+    switch (c.kind) {
+        case LoopCommand::Kind::Arm:
+            r.ok = tick_.arm(nullptr);
+            if (!r.ok)
+                set_error(r, tick_.state() == LoopState::Fault ? "in FAULT: reset first"
+                             : tick_.state() == LoopState::Armed ? "already armed"
+                             : !tick_.zeroed()                  ? "sensors are still being zeroed"
+                                                                : "cannot arm now");
+            break;
+        case LoopCommand::Kind::Disarm:
+            r.ok = tick_.state() == LoopState::Armed;
+            tick_.disarm();
+            if (!r.ok) set_error(r, "not armed");
+            break;
+        case LoopCommand::Kind::Reset:
+            r.ok = tick_.reset_fault();
+            if (!r.ok) set_error(r, "not in FAULT");
+            break;
+        case LoopCommand::Kind::SelectController:
+            if (tick_.state() != LoopState::Idle) {
+                set_error(r, "the controller can be changed in IDLE only: disarm first");
+                break;
+            }
+            pipe_.select(c.controller);
+            r.ok = true;
+            break;
+        case LoopCommand::Kind::SetGains:
+            // Validated off the loop; while armed, only a moderate step (armed_gain_step).
+            if (const char* why = tick_.state() == LoopState::Armed ? armed_gain_step(pipe_.gains(), c.gains)
+                                                                    : nullptr) {
+                set_error(r, why);
+                break;
+            }
+            pipe_.set_gains(c.gains);
+            r.ok = true;
+            break;
+    }
+    replies_.try_push(r);
+}
+
+void RtLoop::fill_snapshot(LoopSnapshot& s) const noexcept {
+    s.tick = tick_no_;
+    s.state = tick_.state();
+    s.controller = pipe_.selected();
+    s.fault = tick_.last_fault();
+    s.fault_tick = tick_.fault_tick();
+    s.zeroed = tick_.zeroed();
+    s.overruns = timer_.overrun_ticks();
+    s.missed = timer_.missed_slots();
+    s.drops = sink_ != nullptr ? sink_->drops() : 0;
+    s.u_out = daq_.last_written();
+}
+
+LoopSnapshot RtLoop::final_snapshot() const {
+    LoopSnapshot s;
+    fill_snapshot(s);
+    return s;
+}
+
+}  // namespace suspd::daemon

@@ -1,0 +1,16 @@
+// Builds the DAQ backend the configuration names (comedi: the card; sim: the bench model).
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "suspd/config/daemon_config.hpp"
+#include "suspd/drivers/daq.hpp"
+
+namespace suspd::daemon {
+
+// \note Not real-time. Throws config::ConfigError (a bad scenario) or drivers::DaqError.
+// Not yet opened: the caller opens it with cfg.channels.
+std::unique_ptr<drivers::Daq> make_daq(const config::DaemonConfig& cfg, const std::string& backend);
+
+}  // namespace suspd::daemon

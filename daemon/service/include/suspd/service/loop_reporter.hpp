@@ -1,0 +1,25 @@
+// Log lines about the loop, from its snapshots, on the main thread: state changes and
+// faults at once, overrun and drop warnings at most every 5 s. The loop itself never logs.
+#pragma once
+#include <chrono>
+#include <cstdint>
+
+#include "suspd/realtime/loop_messages.hpp"
+
+namespace suspd::daemon {
+
+class LoopReporter {
+public:
+    void report(const LoopSnapshot& s, std::chrono::steady_clock::time_point now);
+
+private:
+    FaultCause last_fault_ = FaultCause::None;
+    LoopState last_state_ = LoopState::Idle;
+    std::uint64_t overruns_ = 0, drops_ = 0;
+    std::chrono::steady_clock::time_point next_{};
+};
+
+// Under systemd the journal stamps time and unit; elsewhere keep a timestamp.
+void setup_logging();
+
+}  // namespace suspd::daemon

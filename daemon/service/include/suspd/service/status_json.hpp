@@ -1,0 +1,30 @@
+// The JSON the daemon speaks about itself: gains, the loop's snapshot (suspctl status),
+// the run's figures (--stats-json) and the recording header. Off the loop only.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "suspd/config/daemon_config.hpp"
+#include "suspd/control/types.hpp"
+#include "suspd/realtime/histogram.hpp"
+#include "suspd/realtime/loop_messages.hpp"
+
+namespace suspd::daemon {
+
+// {"count","min_us","mean_us","p99_us","p999_us","max_us"} (status; found by ADL).
+void to_json(nlohmann::json& j, const LatencyFigures& f);
+// {"min","mean","p99","p999","max"} (--stats-json).
+nlohmann::json figures_brief_json(const LatencyFigures& f);
+
+// The gain set, nested as in the gains file ({"lambda":…, "adaptive":{"enabled":…}}),
+// from the one gain table (control/gain_table.hpp).
+nlohmann::json gains_json(const control::Gains& g);
+
+// state, tick, rate_hz, zeroed, controller, latency, overruns, missed_ticks, drops,
+// valve_v, last_fault. The gains in force are added by the caller (they live in LoopCommands).
+nlohmann::json snapshot_json(const LoopSnapshot& s, double rate_hz);
+
+// The header every recording of this run carries.
+nlohmann::json recording_header(const config::DaemonConfig& cfg, const std::string& backend);
+
+}  // namespace suspd::daemon

@@ -1,0 +1,213 @@
+#include "suspd/service/loop_commands.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+#include "suspd/config/error.hpp"
+#include "suspd/control/gain_table.hpp"
+#include "suspd/service/status_json.hpp"
+
+namespace suspd::daemon {
+
+std::string gains_change_text(const control::Gains& from, const control::Gains& to) {
+    std::string out;
+    for (const control::GainField& f : control::gain_fields()) {
+        const double a = f.get(from), b = f.get(to);
+        if (a == b) continue;
+        char buf[64];
+        if (f.type == control::GainType::Number)
+            std::snprintf(buf, sizeof buf, "%s=%g", f.key, b);
+        else if (f.type == control::GainType::Flag)
+            std::snprintf(buf, sizeof buf, "%s=%s", f.key, b != 0.0 ? "true" : "false");
+        else
+            std::snprintf(buf, sizeof buf, "%s=%s", f.key, f.choices[static_cast<int>(b)]);
+        if (!out.empty()) out += ' ';
+        out += buf;
+    }
+    return out.empty() ? "unchanged" : out;
+}
+
+namespace {
+LoopCommand command(LoopCommand::Kind k) {
+    LoopCommand c;
+    c.kind = k;
+    return c;
+}
+}  // namespace
+
+LoopCommands::LoopCommands(RtLoop& loop, Recorder& recorder, const config::DaemonConfig& cfg,
+                           std::string header_json)
+    : loop_(loop), rec_(recorder), cfg_(cfg), header_(std::move(header_json)), gains_(cfg.gains) {}
+
+LoopSnapshot LoopCommands::refresh() {
+    std::lock_guard<std::mutex> g(snapshot_mutex_);
+    LoopSnapshot s;
+    while (loop_.poll_snapshot(s)) last_ = s;
+    // Percentiles are computed here, off the loop, from its atomic histogram counters.
+    last_.latency = loop_.latency().figures();
+    last_.compute = loop_.compute().figures();
+    return last_;
+}
+
+control::Gains LoopCommands::gains() const {
+    std::lock_guard<std::mutex> g(gains_mutex_);
+    return gains_;
+}
+
+Reply LoopCommands::status() {
+    const LoopSnapshot s = refresh();
+    Reply r;
+    r.data = snapshot_json(s, cfg_.loop.rate_hz);
+    r.data["gains"] = gains_json(gains());
+    r.data["recording"] = rec_.recording() ? nlohmann::json(rec_.path()) : nlohmann::json(nullptr);
+    r.data["drops"] = rec_.drops();
+    return r;
+}
+
+std::string LoopCommands::status_line() {
+    const LoopSnapshot s = refresh();
+    std::ostringstream o;
+    o << to_string(s.state) << " " << control::to_string(s.controller) << " tick " << s.tick << " p99 "
+      << s.latency.p99_us << " us, overruns " << s.overruns << ", drops " << s.drops;
+    if (s.fault != FaultCause::None) o << ", fault " << to_string(s.fault);
+    return o.str();
+}
+
+void LoopCommands::event(std::uint64_t tick, EventKind kind, const std::string& text) {
+    // The event queue has one producer: the socket thread and SIGHUP take turns here.
+    std::lock_guard<std::mutex> g(event_mutex_);
+    if (rec_.recording()) rec_.push_event(make_event(tick, kind, text));
+}
+
+// Called with request_mutex_ held.
+Reply LoopCommands::send(LoopCommand c, const std::string& what) {
+    c.id = next_id_++;
+    if (!loop_.running()) return {false, "the loop is not running", nullptr};
+    if (!loop_.post(c)) return {false, "the loop's command queue is full", nullptr};
+    // The loop answers at its next tick boundary; a second is hundreds of ticks.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    LoopReply rep;
+    bool taken = false;
+    for (;;) {
+        while (loop_.poll_reply(rep)) {
+            if (rep.id != c.id) continue;  // an answer to a request that timed out earlier
+            Reply r;
+            r.ok = rep.ok;
+            r.data = {{"tick", rep.tick}};
+            if (!rep.ok) r.error = what + ": " + rep.error;
+            return r;
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        const auto now = std::chrono::steady_clock::now();
+        if (now < deadline) continue;
+        // Not answered in time: withdraw it, so it never takes effect later (an `arm` must
+        // not land when a stalled loop resumes). If the loop took it first, its reply is at
+        // most a tick away.
+        if (!taken) {
+            if (loop_.withdraw(c.id))
+                return {false, what + ": the loop did not answer within 1 s; the request was withdrawn", nullptr};
+            taken = true;
+        }
+        if (now >= deadline + std::chrono::seconds(1))
+            return {false, what + ": the loop took the request but did not answer within 2 s", nullptr};
+    }
+}
+
+Reply LoopCommands::state_change(LoopCommand c, const std::string& what, const Origin& from) {
+    std::lock_guard<std::mutex> g(request_mutex_);
+    Reply r = send(c, what);
+    if (r.ok) event(r.data["tick"].get<std::uint64_t>(), EventKind::StateChange, what + " by " + from.who);
+    return r;
+}
+
+Reply LoopCommands::arm(const Origin& from) { return state_change(command(LoopCommand::Kind::Arm), "arm", from); }
+Reply LoopCommands::disarm(const Origin& from) {
+    return state_change(command(LoopCommand::Kind::Disarm), "disarm", from);
+}
+Reply LoopCommands::reset(const Origin& from) { return state_change(command(LoopCommand::Kind::Reset), "reset", from); }
+
+Reply LoopCommands::controller(const std::string& name, const Origin& from) {
+    LoopCommand c = command(LoopCommand::Kind::SelectController);
+    if (!control::parse_controller_kind(name.c_str(), c.controller))
+        return {false, "controller '" + name + "' is unknown; allowed: passive, smc, smc-ndob", nullptr};
+    return state_change(c, "controller " + name, from);
+}
+
+// Called with request_mutex_ held.
+Reply LoopCommands::apply_gains(const control::Gains& g, const std::string& source, const Origin& from) {
+    LoopCommand c = command(LoopCommand::Kind::SetGains);
+    c.gains = g;
+    Reply r = send(c, "gains");
+    if (r.ok) {
+        // Events hold 120 characters: what changed, then what asked for it.
+        event(r.data["tick"].get<std::uint64_t>(), EventKind::GainChange,
+              gains_change_text(gains_, g) + " <- " + from.who + ": " + source);
+        std::lock_guard<std::mutex> lock(gains_mutex_);
+        gains_ = g;
+        r.data["gains"] = gains_json(g);
+    }
+    return r;
+}
+
+Reply LoopCommands::gains_set(const std::map<std::string, std::string>& kv, const Origin& from) {
+    std::vector<config::Override> sets;
+    std::string text;
+    for (const auto& [k, v] : kv) {
+        sets.push_back({k, v});
+        if (!text.empty()) text += ' ';
+        text += k + "=" + v;
+    }
+    // Merged into the gains in force under the request lock: two changes in a row both hold.
+    std::lock_guard<std::mutex> lock(request_mutex_);
+    control::Gains g;
+    try {
+        g = config::apply_gain_overrides(gains_, sets);
+    } catch (const config::ConfigError& e) {
+        return {false, std::string("gains rejected, old gains kept: ") + e.what(), nullptr};
+    }
+    return apply_gains(g, "gains set " + text, from);
+}
+
+Reply LoopCommands::gains_load(const std::string& file, const Origin& from) {
+    control::Gains g;
+    try {
+        g = config::load_gains_file(file);
+    } catch (const config::ConfigError& e) {
+        return {false, std::string("gains rejected, old gains kept: ") + e.what(), nullptr};
+    }
+    std::lock_guard<std::mutex> lock(request_mutex_);
+    return apply_gains(g, "gains load " + file, from);
+}
+
+Reply LoopCommands::reload_gains(const Origin& from) {
+    control::Gains g;
+    try {
+        g = config::reload_gains(cfg_);
+    } catch (const config::ConfigError& e) {
+        return {false, std::string("SIGHUP: gains rejected, old gains kept: ") + e.what(), nullptr};
+    }
+    std::lock_guard<std::mutex> lock(request_mutex_);
+    return apply_gains(g, "reload " + (cfg_.gains_file.empty() ? cfg_.file : cfg_.gains_file), from);
+}
+
+Reply LoopCommands::record_start(const std::string& file, const Origin& /*from*/) {
+    if (rec_.recording()) return {false, "already recording to " + rec_.path() + ": record stop first", nullptr};
+    std::string path = file;
+    if (!path.empty() && path[0] != '/') path = cfg_.recording.dir + "/" + path;
+    if (!rec_.start(path, header_)) return {false, "cannot record to " + path + ": " + rec_.last_error(), nullptr};
+    return {true, "", {{"file", path}, {"tick", loop_.ticks()}}};
+}
+
+Reply LoopCommands::record_stop(const Origin& /*from*/) {
+    if (!rec_.recording()) return {false, "not recording", nullptr};
+    const RecordingSummary s = rec_.stop();
+    Reply r;
+    r.ok = s.ok;
+    r.error = s.error;
+    r.data = {{"file", s.path}, {"ticks", s.ticks}, {"events", s.events}, {"drops", s.tick_drops}};
+    return r;
+}
+
+}  // namespace suspd::daemon

@@ -1,0 +1,79 @@
+#include "suspd/service/status_json.hpp"
+
+#include <algorithm>
+#include <ctime>
+
+#include "suspd/control/gain_table.hpp"
+
+namespace suspd::daemon {
+
+void to_json(nlohmann::json& j, const LatencyFigures& f) {
+    j = nlohmann::json{{"count", f.count}, {"min_us", f.min_us},   {"mean_us", f.mean_us},
+                       {"p99_us", f.p99_us}, {"p999_us", f.p999_us}, {"max_us", f.max_us}};
+}
+
+nlohmann::json figures_brief_json(const LatencyFigures& f) {
+    return {{"min", f.min_us}, {"mean", f.mean_us}, {"p99", f.p99_us}, {"p999", f.p999_us}, {"max", f.max_us}};
+}
+
+nlohmann::json gains_json(const control::Gains& g) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const control::GainField& f : control::gain_fields()) {
+        const double v = f.get(g);
+        nlohmann::json value;
+        switch (f.type) {
+            case control::GainType::Number: value = v; break;
+            case control::GainType::Flag: value = v != 0.0; break;
+            case control::GainType::Choice: value = f.choices[static_cast<int>(v)]; break;
+        }
+        // "adaptive.kappa" nests as {"adaptive": {"kappa": …}}, as in the gains file.
+        std::string pointer = std::string("/") + f.key;
+        std::replace(pointer.begin(), pointer.end(), '.', '/');
+        j[nlohmann::json::json_pointer(pointer)] = value;
+    }
+    return j;
+}
+
+nlohmann::json snapshot_json(const LoopSnapshot& s, double rate_hz) {
+    nlohmann::json j;
+    j["state"] = to_string(s.state);
+    j["tick"] = s.tick;
+    j["rate_hz"] = rate_hz;
+    j["zeroed"] = s.zeroed;
+    j["controller"] = control::to_string(s.controller);
+    j["latency_us"] = s.latency;
+    j["compute_us"] = s.compute;
+    j["overruns"] = s.overruns;
+    j["missed_ticks"] = s.missed;
+    j["drops"] = s.drops;
+    j["valve_v"] = s.u_out;
+    if (s.fault != FaultCause::None)
+        j["last_fault"] = {{"cause", to_string(s.fault)}, {"tick", s.fault_tick}};
+    else
+        j["last_fault"] = nullptr;
+    return j;
+}
+
+namespace {
+std::string iso_now() {
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    ::gmtime_r(&t, &tm);
+    char buf[64];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+}  // namespace
+
+nlohmann::json recording_header(const config::DaemonConfig& cfg, const std::string& backend) {
+    return {{"format", "suspd-recording"},
+            {"suspd_version", "0.1.0"},
+            {"backend", backend},
+            {"rate_hz", cfg.loop.rate_hz},
+            {"config_file", cfg.file},
+            {"config", cfg.text},
+            {"gains", gains_json(cfg.gains)},
+            {"start_time", iso_now()}};
+}
+
+}  // namespace suspd::daemon

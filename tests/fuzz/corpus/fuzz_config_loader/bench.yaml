@@ -1,0 +1,66 @@
+# The bench: NI PCI-6229 through Comedi (ni_pcimio). Every key has a default (see README).
+daq:
+  backend: comedi
+  device: /dev/comedi0
+  board: pci-6229
+  calibration_file: ""          # "": comedilib's default (comedi_soft_calibrate writes it)
+channels:
+  chassis:                      # cable encoder, X4 quadrature on counter 0
+    type: counter
+    counter: 0
+    pfi_a: 8
+    pfi_b: 10
+    pfi_z: -1                   # no index
+    m_per_count: 1.0e-5         # m/count (0.01 mm)
+    direction: 1
+  wheel:                        # cable encoder on counter 1
+    type: counter
+    counter: 1
+    pfi_a: 3
+    pfi_b: 11
+    pfi_z: -1
+    m_per_count: 1.0e-5
+    direction: 1
+  road:                         # the 6229 has two counters: the road encoder comes in as a voltage
+    type: analog
+    channel: 0
+    range: 0                    # +-10 V
+    aref: diff
+    m_per_volt: 0.01
+    offset: 0.0
+  accel:                        # PCB 352C03 through its conditioner, 1 V/g
+    channel: 1
+    range: 0
+    aref: diff
+    sensitivity: 0.10194        # V/(m/s^2)
+  valve:                        # proportional pressure regulator, 0-10 V on AO 0
+    channel: 0
+    v_min: 0.0
+    v_max: 10.0
+    bias: 5.0                   # V, u0: 3 bar at equilibrium
+    safe: 5.0                   # V, held on every exit path (the passive state)
+    slew: 0.0                   # V/s, 0 for none
+  zero_samples: 500
+loop:
+  rate: 1000                    # Hz
+  priority: 80                  # SCHED_FIFO
+  cpu: 1
+  controller: smc-ndob
+model:                          # the design model of Eqs. (16)-(18)
+  ms0: 30.0
+  ks: 26140.0
+  Aas: 0.0047
+  kin: 6.0e4
+gains_file: gains/paper.yaml
+estimator:
+  accel_noise: 0.05
+  position_noise: 1.0e-5
+supervisor:
+  rattle_space: 0.04
+  deflection_frac: 0.9
+  acc_limit: 40.0
+socket:
+  path: /run/suspd/control.sock
+  group: iocard
+recording:
+  dir: /var/lib/suspd

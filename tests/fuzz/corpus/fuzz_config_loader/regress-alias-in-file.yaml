@@ -1,0 +1,2 @@
+gains: &a
+  lambda: *a

@@ -1,0 +1,3 @@
+extends: bench.yaml
+loop: &m
+  x: *m

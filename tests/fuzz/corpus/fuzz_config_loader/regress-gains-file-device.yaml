@@ -1,0 +1,1 @@
+gains_file: /dev/zero
