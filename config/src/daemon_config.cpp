@@ -98,6 +98,7 @@ void read_service(Reader& top, DaemonConfig& c) {
     if ((c.recording.queue_ticks & (c.recording.queue_ticks - 1)) != 0)
         rec.fail("queue_ticks", "must be a power of two");
     c.recording.block_ticks = static_cast<int>(rec.integer("block_ticks", c.recording.block_ticks, 1, 65536));
+    c.recording.sync_s = rec.number("sync_s", c.recording.sync_s, Range::closed(0, 3600), "s (0: at stop only)");
     rec.finish();
 
     Reader simr = top.section("sim");

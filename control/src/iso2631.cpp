@@ -66,6 +66,21 @@ struct AnalogSection {
     double n2, n1, n0, d1, d0;
 };
 
+// Bilinear transform s = c (1 - z^-1)/(1 + z^-1), c = 2 fs, of one analog section.
+template <class Biquad>
+void bilinear(const AnalogSection& s, double fs, Biquad& b) noexcept {
+    const double c = 2.0 * fs;
+    const double c2 = c * c;
+    const double a0 = c2 + s.d1 * c + s.d0;
+    b.b0 = (s.n2 * c2 + s.n1 * c + s.n0) / a0;
+    b.b1 = 2.0 * (s.n0 - s.n2 * c2) / a0;
+    b.b2 = (s.n2 * c2 - s.n1 * c + s.n0) / a0;
+    b.a1 = 2.0 * (s.d0 - c2) / a0;
+    b.a2 = (c2 - s.d1 * c + s.d0) / a0;
+    b.z1 = 0.0;
+    b.z2 = 0.0;
+}
+
 }  // namespace
 
 Iso2631Filter::Iso2631Filter(double fs) {
@@ -135,21 +150,7 @@ Iso2631Filter::Iso2631Filter(double fs) {
     sec[1].n1 *= kNum[0];
     sec[1].n0 *= kNum[0];
 
-    // Bilinear transform s = c (1 - z^-1)/(1 + z^-1), c = 2 fs, per section.
-    const double c = 2.0 * fs;
-    const double c2 = c * c;
-    for (std::size_t k = 0; k < 2; ++k) {
-        const AnalogSection& s = sec[k];
-        const double a0 = c2 + s.d1 * c + s.d0;
-        Biquad& b = sos_[k];
-        b.b0 = (s.n2 * c2 + s.n1 * c + s.n0) / a0;
-        b.b1 = 2.0 * (s.n0 - s.n2 * c2) / a0;
-        b.b2 = (s.n2 * c2 - s.n1 * c + s.n0) / a0;
-        b.a1 = 2.0 * (s.d0 - c2) / a0;
-        b.a2 = (c2 - s.d1 * c + s.d0) / a0;
-        b.z1 = 0.0;
-        b.z2 = 0.0;
-    }
+    for (std::size_t k = 0; k < 2; ++k) bilinear(sec[k], fs, sos_[k]);
 }
 
 void Iso2631Filter::reset() noexcept {

@@ -110,6 +110,18 @@ void Plant::settle(const Node& n, const std::array<double, 4>& y, bool exact) no
     out_.liftoff = Ft_free >= Ft_max_;
 }
 
+namespace {
+// The first state of a step's result that is not finite (its name), or nullptr.
+const char* first_nonfinite(const Rk4State<4>& y, double uv) noexcept {
+    if (!std::isfinite(y[0])) return "x1";
+    if (!std::isfinite(y[1])) return "x2";
+    if (!std::isfinite(y[2])) return "x3";
+    if (!std::isfinite(y[3])) return "x4";
+    if (!std::isfinite(uv)) return "uv";
+    return nullptr;
+}
+}  // namespace
+
 bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
     if (!(h > 0.0) || !std::isfinite(h)) {
         bad_ = "h";
@@ -169,13 +181,7 @@ bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
     };
     const Rk4State<4> y = rk4_step<4>(rates, t0, {s_.x1, s_.x2, s_.x3, s_.x4}, h);
 
-    const char* bad = nullptr;
-    if (!std::isfinite(y[0])) bad = "x1";
-    else if (!std::isfinite(y[1])) bad = "x2";
-    else if (!std::isfinite(y[2])) bad = "x3";
-    else if (!std::isfinite(y[3])) bad = "x4";
-    else if (!std::isfinite(uv_e)) bad = "uv";
-    if (bad != nullptr) {
+    if (const char* bad = first_nonfinite(y, uv_e)) {
         bad_ = bad;
         return false;
     }

@@ -22,6 +22,7 @@ Recorder::Options recorder_options(const config::RecordingSettings& r) {
     Recorder::Options o;
     o.tick_capacity = static_cast<std::size_t>(r.queue_ticks);
     o.block_ticks = static_cast<std::size_t>(r.block_ticks);
+    o.sync_interval = std::chrono::milliseconds(std::llround(r.sync_s * 1000.0));
     return o;
 }
 
@@ -171,7 +172,12 @@ void Daemon::on_signal(const ReceivedSignal& s, std::string& exit_reason) {
         spdlog::info("{} from pid {}: stopping", exit_reason, s.sender_pid);
         return;
     }
-    const Reply r = commands_->reload_gains({"SIGHUP from pid " + std::to_string(s.sender_pid)});
+    Reply r;
+    try {
+        r = commands_->reload_gains({"SIGHUP from pid " + std::to_string(s.sender_pid)});
+    } catch (const std::exception& e) {  // never end the process over a reload
+        r = {false, std::string("SIGHUP: reload failed, old gains kept: ") + e.what(), nullptr};
+    }
     if (r.ok)
         spdlog::info("SIGHUP: gains reloaded, in force from tick {}", r.data["tick"].get<std::uint64_t>());
     else

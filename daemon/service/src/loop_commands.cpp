@@ -63,6 +63,7 @@ Reply LoopCommands::status() {
     r.data["gains"] = gains_json(gains());
     r.data["recording"] = rec_.recording() ? nlohmann::json(rec_.path()) : nlohmann::json(nullptr);
     r.data["drops"] = rec_.drops();
+    r.data["recording_health"] = recorder_health_json(rec_.health());
     return r;
 }
 
@@ -206,7 +207,9 @@ Reply LoopCommands::record_stop(const Origin& /*from*/) {
     Reply r;
     r.ok = s.ok;
     r.error = s.error;
-    r.data = {{"file", s.path}, {"ticks", s.ticks}, {"events", s.events}, {"drops", s.tick_drops}};
+    r.data = {{"file", s.path},          {"ticks", s.ticks},
+              {"events", s.events},      {"drops", s.tick_drops},
+              {"write_errors", s.write_errors}, {"lost_ticks", s.lost_ticks}};
     return r;
 }
 

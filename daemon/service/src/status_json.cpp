@@ -54,6 +54,12 @@ nlohmann::json snapshot_json(const LoopSnapshot& s, double rate_hz) {
     return j;
 }
 
+nlohmann::json recorder_health_json(const RecorderHealth& h) {
+    return {{"write_errors", h.write_errors}, {"lost_ticks", h.lost_ticks},   {"lost_events", h.lost_events},
+            {"failing", h.failing},           {"syncs", h.syncs},             {"sync_errors", h.sync_errors},
+            {"last_sync_ok", h.last_sync_ok}, {"last_error", h.last_error}};
+}
+
 namespace {
 std::string iso_now() {
     const std::time_t t = std::time(nullptr);

@@ -30,6 +30,7 @@ struct RecordingSettings {
     std::string dir = "/var/lib/suspd";  // where relative recording paths go
     int queue_ticks = 65536;    // telemetry queue capacity (ticks)
     int block_ticks = 256;      // ticks per recording block
+    double sync_s = 1.0;        // fdatasync at least this often: a power loss loses at most this (0: at stop only)
 };
 
 struct SimSettings {

@@ -8,6 +8,7 @@
 #include "suspd/control/types.hpp"
 #include "suspd/realtime/histogram.hpp"
 #include "suspd/realtime/loop_messages.hpp"
+#include "suspd/recording/recorder.hpp"
 
 namespace suspd::daemon {
 
@@ -23,6 +24,10 @@ nlohmann::json gains_json(const control::Gains& g);
 // state, tick, rate_hz, zeroed, controller, latency, overruns, missed_ticks, drops,
 // valve_v, last_fault. The gains in force are added by the caller (they live in LoopCommands).
 nlohmann::json snapshot_json(const LoopSnapshot& s, double rate_hz);
+
+// {"write_errors", "lost_ticks", "lost_events", "failing", "syncs", "sync_errors",
+//  "last_sync_ok", "last_error"}: a disk filling up shows here (and as recording events).
+nlohmann::json recorder_health_json(const RecorderHealth& h);
 
 // The header every recording of this run carries.
 nlohmann::json recording_header(const config::DaemonConfig& cfg, const std::string& backend);
