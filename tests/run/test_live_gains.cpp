@@ -89,6 +89,8 @@ TEST_CASE("a socket gain change takes effect exactly at the tick the loop report
             found = true;
             CHECK(e.tick == applied);
             CHECK_THAT(std::string(daemon::event_text(e)), Catch::StartsWith("lambda=18 eta=12 "));
+            // ...and who asked (the socket gives "uid U pid P"; a direct call is "local").
+            CHECK_THAT(std::string(daemon::event_text(e)), Catch::Contains("<- local: gains set"));
         }
     }
     CHECK(found);

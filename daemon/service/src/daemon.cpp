@@ -186,6 +186,7 @@ void Daemon::on_signal(const ReceivedSignal& s, std::string& exit_reason) {
 
 std::string Daemon::serve() {
     WatchdogPinger pinger(watchdog_ping_interval_ns());
+    std::uint64_t write_errors = 0;
     LoopReporter reporter;
     bool ready = false;
     std::string exit_reason;
@@ -207,11 +208,21 @@ std::string Daemon::serve() {
         if (now >= next_status) {
             notify_status(commands_->status_line());
             next_status = now + std::chrono::seconds(1);
+            report_recording_health(write_errors);
         }
         if (loop_->finished()) exit_reason = "duration";
         if (!loop_->running() && loop_->ticks() > 0 && exit_reason.empty()) exit_reason = "loop stopped";
     }
     return exit_reason;
+}
+
+void Daemon::report_recording_health(std::uint64_t& seen_errors) {
+    const std::uint64_t n = recorder_.write_errors();
+    if (n == seen_errors) return;
+    const RecorderHealth h = recorder_.health();
+    spdlog::error("recording: {} failed block write(s) so far, {} ticks lost: {}", h.write_errors, h.lost_ticks,
+                  h.last_error);
+    seen_errors = n;
 }
 
 int Daemon::shut_down(const std::string& exit_reason) {

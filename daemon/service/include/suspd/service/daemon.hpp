@@ -59,6 +59,7 @@ private:
     std::string serve();         // the event loop; returns the exit reason
     void on_signal(const ReceivedSignal& s, std::string& exit_reason);
     int shut_down(const std::string& exit_reason);
+    void report_recording_health(std::uint64_t& seen_errors);  // a failing disk, in the log
 
     config::DaemonConfig cfg_;
     DaemonOptions opt_;
