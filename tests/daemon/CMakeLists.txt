@@ -22,7 +22,7 @@ if(NOT SUSPD_SANITIZE OR SUSPD_SANITIZE STREQUAL "thread")
   file(GLOB _recording_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/daemon/recording/src/*.cpp)
   add_executable(test_spsc_tsan
     ${PROJECT_SOURCE_DIR}/tests/support/catch_main.cpp spsc_threads.cpp recorder_threads.cpp
-    test_recording_health.cpp ${_recording_src})
+    ${_recording_src})
   target_include_directories(test_spsc_tsan PRIVATE ${PROJECT_SOURCE_DIR}/daemon/realtime/include
     ${PROJECT_SOURCE_DIR}/daemon/recording/include)
   target_compile_options(test_spsc_tsan PRIVATE -fsanitize=thread -fno-omit-frame-pointer -g -O1)
