@@ -51,17 +51,21 @@ SafeOutputConfig load_safe_output_config(const std::string& path) noexcept {
         Reader daq = sub({"daq"});
         c.backend = daq.choice("backend", c.backend, {"comedi", "sim"});
     });
-    lenient(c, [&] { c.spec.device = sub({"daq"}).string("device", c.spec.device); });
-    lenient(c, [&] { c.spec.calibration_file = sub({"daq"}).string("calibration_file", c.spec.calibration_file); });
+    drivers::ChannelMap& m = c.channels;
+    lenient(c, [&] { m.device = sub({"daq"}).string("device", m.device); });
+    lenient(c, [&] { m.calibration_file = sub({"daq"}).string("calibration_file", m.calibration_file); });
     lenient(c, [&] { c.socket_path = sub({"socket"}).string("path", c.socket_path); });
+    // As the daemon config reads it: the safe voltage defaults to the bias (the passive state).
+    m.valve.safe_v = m.valve.bias_v;
     lenient(c, [&] {
         Reader v = sub({"channels", "valve"});
-        c.spec.channel = static_cast<int>(v.integer("channel", c.spec.channel, 0, 31));
-        c.spec.range = static_cast<int>(v.integer("range", c.spec.range, 0, 15));
-        const double lo = v.number("v_min", 0.0, Range::closed(-10, 10), "V");
-        const double hi = v.number("v_max", 10.0, Range::closed(-10, 10), "V");
-        const double bias = v.number("bias", 5.0, Range::closed(lo, hi), "V");
-        c.spec.safe_v = v.number("safe", bias, Range::closed(lo, hi), "V");
+        drivers::ValveChannel& va = m.valve;  // each value kept as soon as it is read
+        va.channel = static_cast<int>(v.integer("channel", va.channel, 0, 31));
+        va.range = static_cast<int>(v.integer("range", va.range, 0, 15));
+        va.v_min = v.number("v_min", va.v_min, Range::closed(-10, 10), "V");
+        va.v_max = v.number("v_max", va.v_max, Range::closed(-10, 10), "V");
+        va.bias_v = v.number("bias", va.bias_v, Range::closed(va.v_min, va.v_max), "V");
+        va.safe_v = v.number("safe", va.bias_v, Range::closed(va.v_min, va.v_max), "V");
     });
     return c;
 }

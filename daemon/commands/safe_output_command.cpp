@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "suspd/config/safe_output_config.hpp"
 #include "suspd/drivers/comedi_api.hpp"
+#include "suspd/drivers/safe_write.hpp"
 #include "suspd/service/instance_lock.hpp"
 #include "suspd/service/loop_reporter.hpp"
 
@@ -23,7 +24,7 @@ void add_safe_output_command(CLI::App& app, SafeOutputArgs& a) {
 
 int run_safe_output_command(const SafeOutputArgs& a) {
     setup_logging();
-    config::SafeOutputConfig cfg = config::load_safe_output_config(a.config);
+    const config::SafeOutputConfig cfg = config::load_safe_output_config(a.config);
     for (const auto& w : cfg.warnings) spdlog::warn("{}", w);
     const std::string backend = a.backend.empty() ? cfg.backend : a.backend;
     const pid_t holder = InstanceLock::holder(instance_lock_path(cfg.socket_path));
@@ -37,8 +38,9 @@ int run_safe_output_command(const SafeOutputArgs& a) {
         spdlog::info("simulated bench: its valve lives inside the daemon process; nothing to write");
         return kExitOk;
     }
-    cfg.spec.force = a.force;
-    const drivers::SafeWriteResult r = drivers::write_safe_voltage(drivers::real_comedi_api(), cfg.spec);
+    drivers::SafeOutputSpec spec = drivers::safe_output_spec(cfg.channels);
+    spec.force = a.force;
+    const drivers::SafeWriteResult r = drivers::write_safe_voltage(drivers::real_comedi_api(), spec);
     for (const auto& w : r.warnings) spdlog::warn("{}", w);
     if (!r.ok) {
         spdlog::error("{}", r.message);

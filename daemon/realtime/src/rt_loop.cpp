@@ -18,8 +18,6 @@ void set_error(LoopReply& r, const char* msg) noexcept {
 
 RtLoop::RtLoop(Pipeline& pipe, TickSink* sink, Clock& clock, const RtLoopOptions& opt)
     : pipe_(pipe),
-      tick_(pipe.tick()),
-      daq_(pipe.daq()),
       sink_(sink),
       clock_(clock),
       opt_(opt),
@@ -60,13 +58,13 @@ void RtLoop::thread_main() {
     report_ = apply_rt_setup(ro);
     phase_.store(1, std::memory_order_release);
     if (!wait_for_go()) {
-        daq_.safe();
+        pipe_.daq().safe();
         return;
     }
     running_.store(true, std::memory_order_release);
     ticking();
     last_tick();
-    daq_.safe();
+    pipe_.daq().safe();
     running_.store(false, std::memory_order_release);
 }
 
@@ -79,10 +77,10 @@ void RtLoop::ticking() {
     timer_.start();
     // A timed run ends on time, stalls included: its last tick is the one of slot N - 1.
     const auto n = static_cast<std::uint64_t>(std::llround(opt_.duration_s * opt_.rate_hz));
-    last_slot_ = n > 0 ? n - 1 : 0;
+    const std::uint64_t last_slot = n > 0 ? n - 1 : 0;
     while (!stop_.load(std::memory_order_acquire)) {
         // The last tick of a timed run is the disarmed one of last_tick(): it writes safe.
-        if (n > 0 && timer_.next_slot() >= last_slot_) {
+        if (n > 0 && timer_.next_slot() >= last_slot) {
             finished_.store(true, std::memory_order_release);
             break;
         }
@@ -97,10 +95,10 @@ void RtLoop::one_tick(const TickTiming& tt, std::int64_t woke) noexcept {
     while (commands_.try_pop(cmd))
         if (claim(cmd.id)) apply(cmd, tick_no_);
 
-    TickRecord rec = tick_.run(tick_no_, tt.deadline_ns, timer_.consecutive_overruns(), tt.missed);
-    if (!zeroed_.load(std::memory_order_relaxed) && tick_.zeroed()) {
+    TickRecord rec = pipe_.tick().run(tick_no_, tt.deadline_ns, timer_.consecutive_overruns(), tt.missed);
+    if (!zeroed_.load(std::memory_order_relaxed) && pipe_.tick().zeroed()) {
         zeroed_.store(true, std::memory_order_release);
-        if (opt_.arm_when_ready) tick_.arm(nullptr);
+        if (opt_.arm_when_ready) pipe_.tick().arm(nullptr);
     }
     ++tick_no_;
     ticks_.store(tick_no_, std::memory_order_release);
@@ -123,8 +121,8 @@ void RtLoop::last_tick() noexcept {
     // Every way out of the loop leaves the valve at its safe voltage. One last tick,
     // disarmed, writes it through the normal path, so the recording ends on it.
     const TickTiming tt = timer_.wait_next();
-    tick_.disarm();
-    TickRecord rec = tick_.run(tick_no_, tt.deadline_ns, 0, tt.missed);
+    pipe_.tick().disarm();
+    TickRecord rec = pipe_.tick().run(tick_no_, tt.deadline_ns, 0, tt.missed);
     if (sink_ != nullptr) sink_->push(rec);
     ++tick_no_;
     ticks_.store(tick_no_, std::memory_order_release);
@@ -143,24 +141,24 @@ void RtLoop::apply(const LoopCommand& c, std::uint64_t tick) noexcept {
     r.tick = tick;
     switch (c.kind) {
         case LoopCommand::Kind::Arm:
-            r.ok = tick_.arm(nullptr);
+            r.ok = pipe_.tick().arm(nullptr);
             if (!r.ok)
-                set_error(r, tick_.state() == LoopState::Fault ? "in FAULT: reset first"
-                             : tick_.state() == LoopState::Armed ? "already armed"
-                             : !tick_.zeroed()                  ? "sensors are still being zeroed"
+                set_error(r, pipe_.tick().state() == LoopState::Fault ? "in FAULT: reset first"
+                             : pipe_.tick().state() == LoopState::Armed ? "already armed"
+                             : !pipe_.tick().zeroed()                  ? "sensors are still being zeroed"
                                                                 : "cannot arm now");
             break;
         case LoopCommand::Kind::Disarm:
-            r.ok = tick_.state() == LoopState::Armed;
-            tick_.disarm();
+            r.ok = pipe_.tick().state() == LoopState::Armed;
+            pipe_.tick().disarm();
             if (!r.ok) set_error(r, "not armed");
             break;
         case LoopCommand::Kind::Reset:
-            r.ok = tick_.reset_fault();
+            r.ok = pipe_.tick().reset_fault();
             if (!r.ok) set_error(r, "not in FAULT");
             break;
         case LoopCommand::Kind::SelectController:
-            if (tick_.state() != LoopState::Idle) {
+            if (pipe_.tick().state() != LoopState::Idle) {
                 set_error(r, "the controller can be changed in IDLE only: disarm first");
                 break;
             }
@@ -169,7 +167,7 @@ void RtLoop::apply(const LoopCommand& c, std::uint64_t tick) noexcept {
             break;
         case LoopCommand::Kind::SetGains:
             // Validated off the loop; while armed, only a moderate step (armed_gain_step).
-            if (const char* why = tick_.state() == LoopState::Armed ? armed_gain_step(pipe_.gains(), c.gains)
+            if (const char* why = pipe_.tick().state() == LoopState::Armed ? armed_gain_step(pipe_.gains(), c.gains)
                                                                     : nullptr) {
                 set_error(r, why);
                 break;
@@ -183,15 +181,15 @@ void RtLoop::apply(const LoopCommand& c, std::uint64_t tick) noexcept {
 
 void RtLoop::fill_snapshot(LoopSnapshot& s) const noexcept {
     s.tick = tick_no_;
-    s.state = tick_.state();
+    s.state = pipe_.tick().state();
     s.controller = pipe_.selected();
-    s.fault = tick_.last_fault();
-    s.fault_tick = tick_.fault_tick();
-    s.zeroed = tick_.zeroed();
+    s.fault = pipe_.tick().last_fault();
+    s.fault_tick = pipe_.tick().fault_tick();
+    s.zeroed = pipe_.tick().zeroed();
     s.overruns = timer_.overrun_ticks();
     s.missed = timer_.missed_slots();
     s.drops = sink_ != nullptr ? sink_->drops() : 0;
-    s.u_out = daq_.last_written();
+    s.u_out = pipe_.daq().last_written();
 }
 
 LoopSnapshot RtLoop::final_snapshot() const {

@@ -197,7 +197,7 @@ std::string Daemon::serve() {
         const auto now = std::chrono::steady_clock::now();
         if (p.revents & POLLIN)
             while (auto s = signals_.read()) on_signal(*s, exit_reason);
-        reporter.report(commands_->refresh(), now);
+        reporter.report(commands_->refresh(), now, loop_->latency());
         if (!ready && loop_->zeroed()) {
             ready = true;
             notify_ready();

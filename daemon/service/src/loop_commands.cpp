@@ -1,33 +1,14 @@
 #include "suspd/service/loop_commands.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <sstream>
 #include <thread>
 
 #include "suspd/config/error.hpp"
-#include "suspd/control/gain_table.hpp"
+#include "suspd/config/gains_text.hpp"
 #include "suspd/service/status_json.hpp"
 
 namespace suspd::daemon {
-
-std::string gains_change_text(const control::Gains& from, const control::Gains& to) {
-    std::string out;
-    for (const control::GainField& f : control::gain_fields()) {
-        const double a = f.get(from), b = f.get(to);
-        if (a == b) continue;
-        char buf[64];
-        if (f.type == control::GainType::Number)
-            std::snprintf(buf, sizeof buf, "%s=%g", f.key, b);
-        else if (f.type == control::GainType::Flag)
-            std::snprintf(buf, sizeof buf, "%s=%s", f.key, b != 0.0 ? "true" : "false");
-        else
-            std::snprintf(buf, sizeof buf, "%s=%s", f.key, f.choices[static_cast<int>(b)]);
-        if (!out.empty()) out += ' ';
-        out += buf;
-    }
-    return out.empty() ? "unchanged" : out;
-}
 
 namespace {
 LoopCommand command(LoopCommand::Kind k) {
@@ -45,10 +26,16 @@ LoopSnapshot LoopCommands::refresh() {
     std::lock_guard<std::mutex> g(snapshot_mutex_);
     LoopSnapshot s;
     while (loop_.poll_snapshot(s)) last_ = s;
-    // Percentiles are computed here, off the loop, from its atomic histogram counters.
-    last_.latency = loop_.latency().figures();
-    last_.compute = loop_.compute().figures();
     return last_;
+}
+
+LoopSnapshot LoopCommands::refresh_with_figures() {
+    LoopSnapshot s = refresh();
+    // Percentiles are computed here, off the loop, from its atomic histogram counters
+    // (O(bins): only for status, not on every refresh).
+    s.latency = loop_.latency().figures();
+    s.compute = loop_.compute().figures();
+    return s;
 }
 
 control::Gains LoopCommands::gains() const {
@@ -57,7 +44,7 @@ control::Gains LoopCommands::gains() const {
 }
 
 Reply LoopCommands::status() {
-    const LoopSnapshot s = refresh();
+    const LoopSnapshot s = refresh_with_figures();
     Reply r;
     r.data = snapshot_json(s, cfg_.loop.rate_hz);
     r.data["gains"] = gains_json(gains());
@@ -68,7 +55,7 @@ Reply LoopCommands::status() {
 }
 
 std::string LoopCommands::status_line() {
-    const LoopSnapshot s = refresh();
+    const LoopSnapshot s = refresh_with_figures();
     std::ostringstream o;
     o << to_string(s.state) << " " << control::to_string(s.controller) << " tick " << s.tick << " p99 "
       << s.latency.p99_us << " us, overruns " << s.overruns << ", drops " << s.drops;
@@ -144,7 +131,7 @@ Reply LoopCommands::apply_gains(const control::Gains& g, const std::string& sour
     if (r.ok) {
         // Events hold 120 characters: what changed, then what asked for it.
         event(r.data["tick"].get<std::uint64_t>(), EventKind::GainChange,
-              gains_change_text(gains_, g) + " <- " + from.who + ": " + source);
+              config::gains_change_text(gains_, g) + " <- " + from.who + ": " + source);
         std::lock_guard<std::mutex> lock(gains_mutex_);
         gains_ = g;
         r.data["gains"] = gains_json(g);

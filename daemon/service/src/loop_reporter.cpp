@@ -6,7 +6,8 @@
 
 namespace suspd::daemon {
 
-void LoopReporter::report(const LoopSnapshot& s, std::chrono::steady_clock::time_point now) {
+void LoopReporter::report(const LoopSnapshot& s, std::chrono::steady_clock::time_point now,
+                          const LatencyHistogram& latency) {
     if (s.fault != last_fault_) {
         if (s.fault != FaultCause::None)
             spdlog::error("FAULT at tick {}: {}; the valve is at its safe voltage (suspctl reset to clear)",
@@ -19,8 +20,9 @@ void LoopReporter::report(const LoopSnapshot& s, std::chrono::steady_clock::time
     }
     if (now < next_) return;
     if (s.overruns > overruns_ || s.drops > drops_) {
+        const LatencyFigures l = latency.figures();
         spdlog::warn("{} overrun(s) ({} missed ticks) and {} telemetry drop(s) so far; latency p99 {:.1f} us, max {:.1f} us",
-                     s.overruns, s.missed, s.drops, s.latency.p99_us, s.latency.max_us);
+                     s.overruns, s.missed, s.drops, l.p99_us, l.max_us);
         overruns_ = s.overruns;
         drops_ = s.drops;
         next_ = now + std::chrono::seconds(5);

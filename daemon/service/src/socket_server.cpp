@@ -50,7 +50,8 @@ void SocketServer::run() noexcept {
 }
 
 bool SocketServer::poll_once() {
-    std::vector<pollfd> fds;
+    std::vector<pollfd>& fds = fds_;  // kept across calls: no allocation once it has grown
+    fds.clear();
     fds.push_back({wake_fd_, POLLIN, 0});
     fds.push_back({listen_fd_, POLLIN, 0});
     fds.push_back({lanes_.wake_fd(), POLLIN, 0});

@@ -1,6 +1,8 @@
 // The control socket's server loop (ControlSocket's thread): accepts, reads lines, answers
 // status at once, hands the rest to the request lanes and writes their replies back.
 #pragma once
+#include <poll.h>
+
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -51,6 +53,7 @@ private:
     ControlSocketLimits limits_;
     RequestLanes lanes_;
     std::vector<Client> clients_;
+    std::vector<pollfd> fds_;
     std::uint64_t next_id_ = 1;
 };
 

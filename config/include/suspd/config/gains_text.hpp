@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 
-#include "suspd/control/types.hpp"
+#include "suspd/control/gain_table.hpp"
 
 namespace suspd::config {
 
@@ -11,5 +11,10 @@ namespace suspd::config {
 // phi=0.1 d1dot_tau=0.01 adaptive.enabled=false adaptive.kappa=50 ...". For event texts
 // and logs; `apply_gain_overrides` accepts the same pairs back (%g keeps 6 digits).
 std::string gains_summary(const control::Gains& g);
+// "lambda=12 eta=15": only the fields whose value differs between `from` and `to`, with
+// their new values, in table order; "unchanged" when none does. For gain-change events.
+std::string gains_change_text(const control::Gains& from, const control::Gains& to);
+// One field as "key=value", formatted as above.
+std::string gain_text(const control::GainField& f, double value);
 
 }  // namespace suspd::config

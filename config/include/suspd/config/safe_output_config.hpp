@@ -7,13 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "suspd/drivers/safe_write.hpp"
+#include "suspd/drivers/channel_map.hpp"
 
 namespace suspd::config {
 
 struct SafeOutputConfig {
     std::string backend = "comedi";
-    drivers::SafeOutputSpec spec{"/dev/comedi0", -1, 0, 0, 5.0, "", false};
+    // Only device, calibration_file and valve are read; the rest keeps ChannelMap's defaults.
+    // drivers::safe_output_spec() turns it into the write.
+    drivers::ChannelMap channels{};
     std::string socket_path = "/run/suspd/control.sock";
     // What could not be read (the default kept instead), each naming file:line and key.
     std::vector<std::string> warnings;

@@ -70,9 +70,7 @@ private:
     void apply(const LoopCommand& c, std::uint64_t tick) noexcept;  // \note Real-time
     void fill_snapshot(LoopSnapshot& s) const noexcept;             // \note Real-time: O(1)
 
-    Pipeline& pipe_;
-    Tick& tick_;
-    drivers::Daq& daq_;
+    Pipeline& pipe_;  // the tick, the DAQ, the controllers
     TickSink* sink_;
     Clock& clock_;
     RtLoopOptions opt_;
@@ -91,7 +89,6 @@ private:
     std::atomic<std::uint64_t> ticks_{0};
     std::atomic<std::uint64_t> claimed_{0};  // the highest command id taken or withdrawn
     std::int64_t next_snapshot_ = 0;
-    std::uint64_t last_slot_ = 0;            // the slot of a timed run's last tick
 };
 
 }  // namespace suspd::daemon

@@ -29,8 +29,10 @@ public:
 
     // SIGHUP: reload the gains from the config (or its gains file).
     Reply reload_gains(const Origin& from = {"SIGHUP"});
-    // Drain the loop's snapshots (call often from the main thread); returns the latest.
+    // Drain the loop's snapshots (call often from the main thread); returns the latest,
+    // without the latency figures (cheap). refresh_with_figures() adds them (O(bins)).
     LoopSnapshot refresh();
+    LoopSnapshot refresh_with_figures();
     std::string status_line();  // for systemd STATUS=
     control::Gains gains() const;
 
@@ -56,8 +58,5 @@ private:
     LoopSnapshot last_{};
     std::uint64_t next_id_ = 1;
 };
-
-// "lambda=12 eta=15" — the gains that differ between `from` and `to`, in table order.
-std::string gains_change_text(const control::Gains& from, const control::Gains& to);
 
 }  // namespace suspd::daemon

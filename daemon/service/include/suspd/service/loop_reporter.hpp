@@ -4,13 +4,15 @@
 #include <chrono>
 #include <cstdint>
 
+#include "suspd/realtime/histogram.hpp"
 #include "suspd/realtime/loop_messages.hpp"
 
 namespace suspd::daemon {
 
 class LoopReporter {
 public:
-    void report(const LoopSnapshot& s, std::chrono::steady_clock::time_point now);
+    // `latency` is read (O(bins)) only for a warning, at most every 5 s.
+    void report(const LoopSnapshot& s, std::chrono::steady_clock::time_point now, const LatencyHistogram& latency);
 
 private:
     FaultCause last_fault_ = FaultCause::None;
