@@ -13,6 +13,19 @@ using detail::Range;
 using detail::Reader;
 
 namespace {
+// The installed copy: PREFIX/share/suspd beside PREFIX/bin/suspd, wherever the binary was
+// installed (a package uses /usr whatever CMAKE_INSTALL_PREFIX the build was configured with),
+// else the configured prefix's.
+fs::path installed_dir() {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const fs::path beside = exe.parent_path().parent_path() / "share" / "suspd";
+        if (detail::path_exists(beside / "scenarios")) return beside;
+    }
+    return SUSPD_INSTALLED_CONFIG_DIR;
+}
+
 // $SUSPD_CONFIG_DIR first (an installed daemon, a user's own set), else the tree this
 // binary was built from, else the installed copy.
 fs::path scenario_dir() {
@@ -20,7 +33,7 @@ fs::path scenario_dir() {
         return fs::path(env) / "scenarios";
     const fs::path built = fs::path(SUSPD_CONFIG_DIR) / "scenarios";
     if (detail::path_exists(built)) return built;
-    return fs::path(SUSPD_INSTALLED_CONFIG_DIR) / "scenarios";
+    return installed_dir() / "scenarios";
 }
 }  // namespace
 

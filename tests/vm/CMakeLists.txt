@@ -62,6 +62,19 @@ if(SUSPD_VM_BENCH_EMULATOR AND TARGET suspd_sim AND TARGET suspd_control)
         message(STATUS "tests/vm: vm_closed_loop skipped (no suspd target or no python3)")
       endif()
     endif()
+    # The system test: the Debian package (tests/package's package_deb) under systemd as PID 1
+    # in the VM, on a cached Debian root (systest.sh, systest_guest.sh). About 2 minutes under
+    # TCG once the root is cached, plus about a minute the first time (debootstrap).
+    if(SUSPD_VM_TESTS AND TARGET suspd)
+      add_executable(recording_check recording_check.cpp)
+      target_link_libraries(recording_check PRIVATE suspd_recording nlohmann_json::nlohmann_json)
+      add_test(NAME vm_systemd
+        COMMAND ${SUSPD_VM_DIR}/systest.sh -C ${CMAKE_BINARY_DIR}/vm-cache
+          -w ${CMAKE_CURRENT_BINARY_DIR}/vm-work/systemd -d ${CMAKE_BINARY_DIR}/package/suspd.deb -t 360
+          $<TARGET_FILE:bench_emulator> $<TARGET_FILE:recording_check>)
+      set_tests_properties(vm_systemd PROPERTIES LABELS vm TIMEOUT 540 RESOURCE_LOCK suspd_vm
+        FIXTURES_REQUIRED suspd_deb)
+    endif()
   else()
     message(STATUS "tests/vm: bench_emulator skipped (sim Plant/roads or control metrics not implemented yet)")
   endif()

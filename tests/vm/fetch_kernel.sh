@@ -16,6 +16,10 @@ here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$1"
 cache=$(cd "$1" && pwd)
 meta=linux-image-rt-amd64
+# What an extracted tree holds; a tree extracted with another list is extracted again.
+# 2: the comedi drivers, and virtio, 9p and overlay for the system test's shared root.
+layout=2
+complete() { [ "$(cat "$1/.complete" 2>/dev/null)" = "$layout" ]; }
 
 # apt (apt-cache, apt-get download) and dpkg-deb are part of every Debian base system.
 command -v apt-cache >/dev/null || vm_die "apt-cache not found: this script needs Debian"
@@ -49,7 +53,7 @@ report() {
 # Without the archive (offline, or lists naming a version it no longer holds), fall back on
 # the kernel extracted last time, if any.
 use_cached_or_die() {
-    if [ -f "$cache/current" ] && [ -f "$cache/$(cat "$cache/current")/.complete" ]; then
+    if [ -f "$cache/current" ] && complete "$cache/$(cat "$cache/current")"; then
         vm_log "$1; using the cached $(cat "$cache/current")"
         report "$cache/$(cat "$cache/current")"
     fi
@@ -62,7 +66,7 @@ update_lists() {
 kpkg=$(resolve || true)
 if [ -z "$kpkg" ]; then
     # No package lists (a fresh machine): update them, unless a cached tree already serves.
-    if [ -f "$cache/current" ] && [ -f "$cache/$(cat "$cache/current")/.complete" ]; then
+    if [ -f "$cache/current" ] && complete "$cache/$(cat "$cache/current")"; then
         use_cached_or_die "cannot resolve $meta"
     fi
     vm_log "resolving $meta: updating the package lists"
@@ -72,7 +76,7 @@ if [ -z "$kpkg" ]; then
 fi
 
 tree="$cache/$kpkg"
-if [ -f "$tree/.complete" ]; then
+if complete "$tree"; then
     echo "$kpkg" >"$cache/current"
     report "$tree"
 fi
@@ -94,7 +98,7 @@ if [ -z "$deb" ]; then
         kpkg=$(resolve || true)
         [ -n "$kpkg" ] || use_cached_or_die "cannot resolve $meta"
         tree="$cache/$kpkg"
-        if [ -f "$tree/.complete" ]; then
+        if complete "$tree"; then
             echo "$kpkg" >"$cache/current"
             report "$tree"
         fi
@@ -104,15 +108,18 @@ if [ -z "$deb" ]; then
     deb=$(ls "$cache/deb/${kpkg}_"*.deb | head -n 1)
 fi
 
-# Extract only the kernel image and the comedi drivers: the whole package is ~400 MB unpacked.
+# Extract only the kernel image and the modules the tests load: the whole package is ~400 MB
+# unpacked.
 vm_log "extracting $(basename "$deb")"
 tmp="$tree.tmp"
 rm -rf "$tmp"
 mkdir -p "$tmp"
 dpkg-deb --fsys-tarfile "$deb" \
     | tar -x -C "$tmp" --wildcards './boot/vmlinuz-*' '*/kernel/drivers/comedi/*' \
+        '*/kernel/drivers/virtio/*' '*/kernel/net/9p/*' '*/kernel/fs/9p/*' '*/kernel/fs/netfs/*' \
+        '*/kernel/fs/fscache/*' '*/kernel/fs/overlayfs/*' \
     || vm_die "extracting $deb failed"
-touch "$tmp/.complete"
+echo "$layout" >"$tmp/.complete"
 rm -rf "$tree"
 mv "$tmp" "$tree"
 echo "$kpkg" >"$cache/current"

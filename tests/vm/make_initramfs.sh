@@ -1,11 +1,12 @@
 #!/bin/sh
-# make_initramfs.sh [-m MODULES_DIR] [-k MODULE]... [-c GUEST_COMMAND] OUT.cpio.gz INIT_SCRIPT [FILE...]
+# make_initramfs.sh [-m MODULES_DIR] [-n] [-k MODULE]... [-c GUEST_COMMAND] OUT.cpio.gz INIT_SCRIPT [FILE...]
 #
 # Packs a busybox initramfs for the VM tests:
 #   /init                   INIT_SCRIPT (tests/vm/init.sh is the generic one)
 #   /bin/busybox, /bin/sh   static busybox; /init runs `busybox --install -s` for the rest
-#   /lib/modules/suspd/     comedi.ko, comedi_test.ko and every -k MODULE, found under MODULES_DIR
-#                           (default $SUSPD_VM_MODULES, e.g. the MODULES= line of fetch_kernel.sh)
+#   /lib/modules/suspd/     comedi.ko, comedi_test.ko (not with -n) and every -k MODULE, found
+#                           under MODULES_DIR (default $SUSPD_VM_MODULES, e.g. the MODULES= line
+#                           of fetch_kernel.sh)
 #   /etc/suspd-vm/modules   their names, in the order /init insmods them
 #   /etc/suspd-vm/cmd       GUEST_COMMAND (a shell command line) that /init runs as the test
 #   /etc/suspd-vm/env       LD_LIBRARY_PATH for the copied libraries
@@ -18,22 +19,25 @@ here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"
 
 usage() {
-    echo "usage: $0 [-m MODULES_DIR] [-k MODULE]... [-c GUEST_COMMAND] OUT.cpio.gz INIT_SCRIPT [FILE|SRC=DEST]..." >&2
+    echo "usage: $0 [-m MODULES_DIR] [-n] [-k MODULE]... [-c GUEST_COMMAND] OUT.cpio.gz INIT_SCRIPT [FILE|SRC=DEST]..." >&2
     exit 2
 }
 
 moddir=${SUSPD_VM_MODULES:-}
-modules="comedi comedi_test"
+modules=""
+default_modules="comedi comedi_test"
 cmd=""
-while getopts m:k:c:h opt; do
+while getopts m:nk:c:h opt; do
     case $opt in
         m) moddir=$OPTARG ;;
+        n) default_modules="" ;;
         k) modules="$modules $OPTARG" ;;
         c) cmd=$OPTARG ;;
         *) usage ;;
     esac
 done
 shift $((OPTIND - 1))
+modules="$default_modules$modules"
 [ $# -ge 2 ] || usage
 out=$1
 init=$2

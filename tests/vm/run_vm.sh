@@ -1,5 +1,6 @@
 #!/bin/sh
 # run_vm.sh -k VMLINUZ -i INITRD -l LOG [-t TIMEOUT_S] [-a EXTRA_KERNEL_ARGS] [-m MEM_MB] [-s CPUS]
+#           [-q EXTRA_QEMU_ARGS]
 #
 # Boots the kernel with the initramfs under qemu, with the serial console on stdout and in LOG,
 # and exits with the guest test's status, read from the "SUSPD-VM-RESULT rc=N" line /init prints.
@@ -12,11 +13,11 @@ here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"
 
 usage() {
-    echo "usage: $0 -k VMLINUZ -i INITRD -l LOG [-t TIMEOUT_S] [-a EXTRA_KERNEL_ARGS] [-m MEM_MB] [-s CPUS]" >&2
+    echo "usage: $0 -k VMLINUZ -i INITRD -l LOG [-t TIMEOUT_S] [-a EXTRA_KERNEL_ARGS] [-m MEM_MB] [-s CPUS] [-q EXTRA_QEMU_ARGS]" >&2
     exit 2
 }
-kernel="" initrd="" log="" timeout_s=240 extra="" mem=512 cpus=2
-while getopts k:i:l:t:a:m:s:h opt; do
+kernel="" initrd="" log="" timeout_s=240 extra="" mem=512 cpus=2 qextra=""
+while getopts k:i:l:t:a:m:s:q:h opt; do
     case $opt in
         k) kernel=$OPTARG ;;
         i) initrd=$OPTARG ;;
@@ -25,6 +26,7 @@ while getopts k:i:l:t:a:m:s:h opt; do
         a) extra=$OPTARG ;;
         m) mem=$OPTARG ;;
         s) cpus=$OPTARG ;;
+        q) qextra=$OPTARG ;;
         *) usage ;;
     esac
 done
@@ -42,11 +44,12 @@ vm_log "booting $(basename "$kernel") with $(basename "$initrd") ($accel, $cpus 
 # The serial console goes to stdout (seen under `ctest -V`) and to LOG; qemu's own status to LOG.qemu-rc.
 {
     set +e
+    # shellcheck disable=SC2086  # EXTRA_QEMU_ARGS is a list of options (no spaces inside one)
     timeout --kill-after=10 "$timeout_s" \
         qemu-system-x86_64 -accel "$accel" -cpu max -smp "$cpus" -m "$mem" \
         -kernel "$kernel" -initrd "$initrd" \
         -append "console=ttyS0 rdinit=/init panic=-1 quiet $extra" \
-        -nographic -no-reboot -nic none </dev/null 2>&1
+        -nographic -no-reboot -nic none $qextra </dev/null 2>&1
     echo $? >"$log.qemu-rc"
 } | tee "$log"
 

@@ -1,0 +1,240 @@
+#!/bin/sh
+# systest_guest.sh — the guest side of vm_systemd, run by suspd-systest.service once the guest
+# (systemd as PID 1, see init_systemd.sh) reaches multi-user.target. Walks a bench PC's life:
+#   1. no card: dpkg -i the package, systemctl enable --now suspd refuses clearly, once;
+#      bench.yaml on the simulated DAQ runs;
+#   2. the card appears (comedi_test): udev gives it to iocard, systemd sees its device unit;
+#      start reaches active only after READY=1; suspctl works for group suspd, not for others;
+#      a reinstall (the upgrade path) while ARMED leaves the running daemon alone;
+#   3. SIGKILL while ARMED: ExecStopPost puts the valve at safe, the restart comes back IDLE;
+#   4. the same with an invalid gains file: safe, and the restart fails once, not in a loop;
+#   5. a frozen loop (SIGSTOP): the watchdog kills and restarts it, the valve reads safe;
+#   6. systemctl stop: a complete recording and the safe voltage;
+#   7. a config error: fails once, no restart loop, the journal names file:line.
+# Prints TAP-style "ok N - ..." lines and SUSPD-VM-RESULT rc=N (0: all passed), then powers off.
+# The valve is read back through comedi_test's AO 3 -> AI 3 loopback (bench_emulator
+# --read-valve); systest-bench.yaml's safe voltage (2 V) differs from the bias (5 V) that an
+# armed controller drives at rest, so the read-back tells the two apart.
+set -u
+T=/opt/suspd-test
+export PATH=$T:/usr/sbin:/usr/bin:/sbin:/bin
+CFG=/etc/suspd/bench.yaml
+SAFE=2.0
+BIAS=5.0
+n=0
+bad=0
+
+say() { echo "SUSPD-VM $*"; }
+ok() { n=$((n + 1)); echo "ok $n - $*"; }
+no() {
+    n=$((n + 1))
+    echo "not ok $n - $*"
+    bad=1
+    journalctl -u suspd -n 12 --no-pager -o short-monotonic | sed 's/^/SUSPD-VM journal: /'
+}
+# check DESCRIPTION CMD...: one test line from a command's status.
+check() {
+    d=$1
+    shift
+    if "$@"; then ok "$d"; else no "$d"; fi
+}
+finish() {
+    if [ "$bad" -ne 0 ]; then
+        say "the unit's journal (last 120 lines):"
+        journalctl -u suspd --no-pager -o short-monotonic | tail -n 120 | sed 's/^/SUSPD-VM journal: /'
+    fi
+    echo "SUSPD-VM-RESULT rc=$bad"
+    systemctl poweroff -ff
+    exit "$bad"
+}
+
+prop() { systemctl show -p "$1" --value suspd; }
+is_state() { [ "$(prop ActiveState)" = "$1" ]; }
+is_sub() { [ "$(prop SubState)" = "$1" ]; }
+# wait_until SECONDS CMD...: polls CMD every 0.1 s.
+wait_until() {
+    limit=$(($1 * 10))
+    shift
+    i=0
+    until "$@"; do
+        i=$((i + 1))
+        [ "$i" -ge "$limit" ] && return 1
+        sleep 0.1
+    done
+}
+# The journal since mark(): every line, including systemd's own about the unit.
+mark() { cursor=$(journalctl -n 0 --show-cursor --no-pager | sed -n 's/^-- cursor: //p'); }
+since_mark() { journalctl -u suspd --no-pager -o cat --after-cursor="$cursor"; }
+journal_has() { since_mark | grep -q -- "$1"; }
+journal_count() { since_mark | grep -c -- "$1"; }
+as_op() { runuser -u op -- "$@"; }
+status_state() { as_op suspctl status 2>/dev/null | tr -d ' \n' | sed -n 's/.*"state":"\([A-Z]*\)".*/\1/p'; }
+is_status() { [ "$(status_state)" = "$1" ]; }
+valve() {
+    bench_emulator --read-valve --valve-ch 3 --device /dev/comedi0 2>/dev/null \
+        | sed -n 's/.*"volts":\([-+0-9.eE]*\).*/\1/p'
+}
+# valve_is VOLTS: the read-back within 10 mV (an LSB of +-10 V / 16 bit is 0.3 mV).
+valve_is() {
+    v=$(valve)
+    say "valve reads ${v:-nothing} V (want $1)"
+    [ -n "$v" ] && awk -v a="$v" -v b="$1" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < 0.01) }'
+}
+restarts() { prop NRestarts; }
+arm() {
+    as_op suspctl arm >/dev/null && wait_until 10 is_status ARMED
+}
+
+say "guest: $(uname -r), realtime=$(cat /sys/kernel/realtime 2>/dev/null || echo 0), pid 1 is $(cat /proc/1/comm)"
+
+# ---- 1. No card yet.
+check "dpkg -i suspd.deb succeeds (no network: the root holds its dependencies)" \
+    dpkg -i "$T/suspd.deb"
+check "the package created the system user suspd and the groups suspd and iocard" \
+    sh -c 'id suspd && getent group suspd && getent group iocard >/dev/null'
+check "systemd-analyze verify suspd.service passes" systemd-analyze verify suspd.service
+say "$(systemd-analyze security suspd.service 2>/dev/null | tail -n 1)"
+check "the package left the service disabled and stopped" \
+    sh -c '! systemctl is-enabled -q suspd && ! systemctl is-active -q suspd'
+
+mark
+systemctl enable --now suspd >/dev/null 2>&1
+check "without the card, systemctl enable --now suspd fails" is_state failed
+check "... with exit status 2 (bad input), and no automatic restart" \
+    sh -c '[ "$(systemctl show -p ExecMainStatus --value suspd)" = 2 ] && [ "$(systemctl show -p NRestarts --value suspd)" = 0 ]'
+check "... and the journal names the missing /dev/comedi0" journal_has "/dev/comedi0"
+check "... and how to switch to the simulated bench (daq.backend: sim)" journal_has "daq.backend: sim"
+check "the unit is enabled all the same" systemctl is-enabled -q suspd
+
+cp "$CFG" /tmp/bench.yaml.orig
+sed -i 's/^\(  backend:\) comedi/\1 sim/' "$CFG"
+systemctl reset-failed suspd
+systemctl start suspd
+check "with bench.yaml on the simulated DAQ, suspd starts and is active" is_state active
+sleep 2
+check "... and stays active" is_state active
+systemctl stop suspd
+check "... and stops cleanly (inactive, not failed)" is_state inactive
+
+# ---- 2. The card appears.
+insmod "$T/modules/comedi.ko" && insmod "$T/modules/comedi_test.ko"
+wait_until 20 test -c /dev/comedi0
+udevadm settle
+check "udev gives /dev/comedi0 to group iocard, mode 0660" \
+    sh -c '[ "$(stat -c %G:%a /dev/comedi0)" = iocard:660 ]'
+check "systemd has the card's device unit (the udev rule tags it)" \
+    sh -c '[ "$(systemctl show -p ActiveState --value dev-comedi0.device)" = active ]'
+
+cp "$T/systest-bench.yaml" "$CFG"
+cp "$T/systest-gains.yaml" /etc/suspd/gains/systest.yaml
+useradd --no-create-home --groups suspd op
+# The test waits for the restarts below: a longer RestartSec leaves room to read the valve
+# between ExecStopPost and the new daemon (which writes the safe voltage itself on start).
+mkdir -p /run/systemd/system/suspd.service.d
+printf '[Service]\nRestartSec=5s\n' >/run/systemd/system/suspd.service.d/systest.conf
+systemctl daemon-reload
+
+# Zeroing 300 samples at 200 Hz takes 1.5 s: long enough to see the unit still activating.
+sed -i 's/^  zero_samples: 20$/  zero_samples: 300/' "$CFG"
+systemctl start --no-block suspd
+# Type=notify: systemd keeps the unit activating, the daemon running, until READY=1.
+seen=0
+i=0
+while [ "$i" -lt 300 ]; do
+    s=$(prop ActiveState)
+    if [ "$s" = activating ] && [ "$(prop MainPID)" != 0 ]; then seen=$((seen + 1)); fi
+    [ "$s" = active ] || [ "$s" = failed ] && break
+    i=$((i + 1))
+    sleep 0.05
+done
+say "seen activating with suspd running $seen times"
+check "systemctl start: activating while suspd zeroes (before READY=1), then active" \
+    sh -c "[ $seen -ge 2 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = active ]"
+check "suspctl status answers a member of group suspd: IDLE" is_status IDLE
+check "suspctl status is refused to a user outside group suspd" \
+    sh -c '! runuser -u nobody -- suspctl status >/dev/null 2>&1'
+sed -i 's/^  zero_samples: 300$/  zero_samples: 20/' "$CFG"
+
+check "suspctl arm: ARMED" arm
+check "armed, the controller drives the valve away from safe (the bias)" valve_is "$BIAS"
+pid=$(prop MainPID)
+dpkg -i "$T/suspd.deb" >/dev/null 2>&1
+same_daemon_armed() { [ "$(prop MainPID)" = "$pid" ] && is_status ARMED; }
+check "a reinstall (dpkg's upgrade path) while ARMED leaves the daemon running and ARMED" same_daemon_armed
+
+# ---- 3. SIGKILL while armed.
+r0=$(restarts)
+mark
+systemctl kill -s KILL suspd
+check "SIGKILL while ARMED: systemd runs ExecStopPost and waits to restart" wait_until 30 is_sub auto-restart
+check "... the valve reads the safe voltage (ExecStopPost's safe-output)" valve_is "$SAFE"
+check "... safe-output logged the write" journal_has "wrote the safe voltage"
+check "systemd restarts the daemon" wait_until 30 is_state active
+check "... once" sh -c "[ \$(systemctl show -p NRestarts --value suspd) = $((r0 + 1)) ]"
+check "... and it comes back IDLE" is_status IDLE
+check "... never ARMED" sh -c "! journalctl -u suspd --no-pager -o cat --after-cursor='$cursor' | grep -q -- '-> ARMED'"
+
+# ---- 4. The same with an invalid gains file on disk.
+check "armed again" arm
+cp /etc/suspd/gains/systest.yaml /tmp/gains.good
+printf 'lambda: 10\neta: -20\nv1: 2\nv2: 2\nswitching: sat\nphi: 0.3\n' >/etc/suspd/gains/systest.yaml
+r0=$(restarts)
+mark
+systemctl kill -s KILL suspd
+check "SIGKILL with an invalid gains file: ExecStopPost still runs" wait_until 30 is_sub auto-restart
+check "... the valve reads safe" valve_is "$SAFE"
+check "the restart refuses the gains and fails" wait_until 30 is_state failed
+check "... naming the gains file and its line" journal_has "gains/systest.yaml:2"
+sleep 7
+check "... once: no restart loop (exit status 2)" \
+    sh -c "is=\$(systemctl show -p NRestarts --value suspd); [ \"\$is\" = $((r0 + 1)) ] && [ \"\$(systemctl show -p ExecMainStatus --value suspd)\" = 2 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = failed ]"
+check "... never ARMED" sh -c "! journalctl -u suspd --no-pager -o cat --after-cursor='$cursor' | grep -q -- '-> ARMED'"
+check "... and the valve still reads safe" valve_is "$SAFE"
+cp /tmp/gains.good /etc/suspd/gains/systest.yaml
+systemctl reset-failed suspd
+systemctl start suspd
+check "with the gains fixed, systemctl start: IDLE" is_status IDLE
+
+# ---- 5. A frozen loop.
+check "armed again" arm
+r0=$(restarts)
+mark
+systemctl kill -s STOP --kill-whom=main suspd
+check "SIGSTOP: the watchdog fires" wait_until 30 journal_has "Watchdog timeout"
+check "... the process is killed and systemd waits to restart" wait_until 30 is_sub auto-restart
+check "... the valve reads safe" valve_is "$SAFE"
+check "... and it is restarted" wait_until 30 is_state active
+check "... IDLE" wait_until 10 is_status IDLE
+check "... restarted once" sh -c "[ \$(systemctl show -p NRestarts --value suspd) = $((r0 + 1)) ]"
+
+# ---- 6. systemctl stop with a recording.
+REC=/var/lib/suspd/recordings/systest.rec
+check "record start NAME: the recording goes under /var/lib/suspd/recordings" \
+    sh -c "runuser -u op -- suspctl record start systest.rec | grep -q '$REC'"
+check "record start outside the recording directory is refused" \
+    sh -c '! runuser -u op -- suspctl record start /tmp/elsewhere.rec >/dev/null 2>&1'
+check "armed while recording" arm
+sleep 2
+mark
+systemctl stop suspd
+check "systemctl stop: inactive, not failed" is_state inactive
+check "... the valve reads safe" valve_is "$SAFE"
+out=$(as_op recording_check "$REC")
+say "recording: $out"
+check "... the recording is complete and readable by group suspd" as_op recording_check "$REC" >/dev/null
+
+# ---- 7. A config error.
+line=$(grep -n '^  rate: 200' "$CFG" | cut -d: -f1)
+sed -i 's/^  rate: 200/  rtae: 200/' "$CFG"
+r0=$(restarts)
+mark
+systemctl start suspd >/dev/null 2>&1
+check "a config error: systemctl start fails" is_state failed
+sleep 7
+check "... once: exit status 2, no restart" \
+    sh -c "[ \"\$(systemctl show -p ExecMainStatus --value suspd)\" = 2 ] && [ \"\$(systemctl show -p NRestarts --value suspd)\" -le $r0 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = failed ]"
+check "... the daemon ran once" sh -c "[ \$(journalctl -u suspd --no-pager -o cat --after-cursor='$cursor' | grep -c '^Starting ') = 1 ]"
+check "... and the journal names $CFG:$line" journal_has "$CFG:$line"
+check "... the valve reads safe" valve_is "$SAFE"
+
+finish
