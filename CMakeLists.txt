@@ -8,6 +8,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
+# A system daemon: the unit runs /usr/bin/suspd with /etc/suspd, and the binary's fallback for
+# installed scenarios is compiled in from the prefix (config/), so install into /usr unless told
+# otherwise; the Debian package needs exactly that (systemd/CMakeLists.txt checks it).
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "Install prefix" FORCE)
+endif()
 
 option(SUSPD_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(SUSPD_BUILD_TESTS "Build the tests" ON)
@@ -49,17 +55,6 @@ if(SUSPD_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt
   add_subdirectory(bench)
 endif()
 
-# Installation on the bench PC (cmake --install build): binaries, configuration, and the
-# systemd/udev integration (see systemd/).
-include(GNUInstallDirs)
-install(TARGETS suspd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-if(TARGET suspctl)
-  install(TARGETS suspctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
-install(FILES config/bench.yaml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/suspd)
-install(DIRECTORY config/gains DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/suspd)
-install(DIRECTORY config/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/suspd)
-install(FILES systemd/suspd.service DESTINATION lib/systemd/system)
-install(FILES systemd/suspd.sysusers DESTINATION lib/sysusers.d RENAME suspd.conf)
-install(FILES systemd/suspd.tmpfiles DESTINATION lib/tmpfiles.d RENAME suspd.conf)
-install(FILES systemd/90-suspd-comedi.rules DESTINATION lib/udev/rules.d)
+# Installation on the bench PC (cmake --install build) and the Debian package built from the same
+# rules (cmake --build build --target package): systemd/CMakeLists.txt.
+add_subdirectory(systemd)

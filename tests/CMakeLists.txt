@@ -20,3 +20,6 @@ foreach(room control sim drivers config daemon closed_loop socket run vm fuzz)
     add_subdirectory(${room})
   endif()
 endforeach()
+
+# The Debian package built from this tree (CPack).
+add_subdirectory(package)

@@ -10,6 +10,9 @@ PKGS=(
   libcli11-dev nlohmann-json3-dev
   clang libclang-rt-14-dev
   python3 python3-numpy python3-matplotlib
+  # The Debian package (cmake --build build --target package) and its tests: dpkg-shlibdeps and
+  # file for CPack's Depends, lintian, systemd-analyze for the unit.
+  dpkg-dev file lintian systemd
 )
 # The VM tests (real Comedi in qemu) and the latency benchmark.
 if [[ "${SUSPD_SETUP_VM:-1}" == "1" ]]; then
