@@ -43,7 +43,7 @@ channels:
   zero_samples: 500
 loop:
   rate: 1000                    # Hz
-  priority: 80                  # SCHED_FIFO
+  priority: 80                  # SCHED_FIFO; at most the unit's LimitRTPRIO= (80)
   cpu: 1
   controller: smc-ndob
 model:                          # the design model of Eqs. (16)-(18)
@@ -63,7 +63,7 @@ supervisor:                     # every duration in seconds: the same at any loo
   stuck_s: 0.5                  # the accelerometer's code unchanged this long while armed
   max_saturated_s: 2.0          # the valve at a rail this long while armed
 socket:
-  path: /run/suspd/control.sock
-  group: iocard
+  path: /run/suspd/control.sock   # the unit's RuntimeDirectory=suspd
+  group: suspd                    # operators join group suspd; the daemon must be a member
 recording:
-  dir: /var/lib/suspd
+  dir: /var/lib/suspd/recordings  # the unit's StateDirectory=; `record start NAME` stays in it

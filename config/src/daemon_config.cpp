@@ -94,6 +94,9 @@ void read_service(Reader& top, DaemonConfig& c) {
 
     Reader rec = top.section("recording");
     c.recording.dir = rec.string("dir", c.recording.dir);
+    // Socket requests are confined to it (record start): it must not depend on the cwd.
+    if (c.recording.dir.empty() || c.recording.dir[0] != '/')
+        rec.fail("dir", "'" + c.recording.dir + "' is not an absolute path");
     c.recording.queue_ticks = static_cast<int>(rec.integer("queue_ticks", c.recording.queue_ticks, 1024, 1 << 24));
     if ((c.recording.queue_ticks & (c.recording.queue_ticks - 1)) != 0)
         rec.fail("queue_ticks", "must be a power of two");
@@ -116,6 +119,25 @@ void read_service(Reader& top, DaemonConfig& c) {
     simr.finish();
 }
 
+// Where each of kNamedKeys was set, for the start-up refusals that name it.
+void note_origins(const detail::ConfigTree& tree, const std::string& path, DaemonConfig& c) {
+    const YAML::Node& root = tree.root;  // const: a lookup must not insert the key
+    for (const char* key : kNamedKeys) {
+        const std::string k(key);
+        const auto dot = k.find('.');
+        const YAML::Node sec = root.IsMap() ? root[k.substr(0, dot)] : YAML::Node();
+        const YAML::Node n = sec && sec.IsMap() ? sec[k.substr(dot + 1)] : YAML::Node();
+        if (!n || n.IsNull()) continue;
+        const YAML::Mark m = n.Mark();
+        if (m.is_null() || m.line < 0) {
+            c.origins[k] = "--set";  // command-line values carry no marks (reader.cpp)
+            continue;
+        }
+        const std::string& file = tree.origins ? tree.origins->file_of(k) : path;
+        c.origins[k] = file + ":" + std::to_string(m.line + 1);
+    }
+}
+
 DaemonConfig load(const std::string& path, const std::vector<Override>& sets) {
     DaemonConfig c;
     c.file = path;
@@ -129,6 +151,7 @@ DaemonConfig load(const std::string& path, const std::vector<Override>& sets) {
     read_supervisor(top, c.supervisor);
     read_service(top, c);
     top.finish();
+    note_origins(tree, path, c);
     // What a recording keeps: the config in force, in one piece; gains_file as resolved,
     // since the text no longer sits next to the file it was relative to.
     if (!c.gains_file.empty()) tree.root["gains_file"] = c.gains_file;
@@ -140,6 +163,14 @@ DaemonConfig load(const std::string& path, const std::vector<Override>& sets) {
 
 DaemonConfig load_daemon_config(const std::string& path, const std::vector<Override>& sets) {
     return detail::guarded_load(path, [&] { return load(path, sets); });
+}
+
+std::string key_origin(const DaemonConfig& cfg, const std::string& key) {
+    const auto it = cfg.origins.find(key);
+    if (it == cfg.origins.end())
+        return key + " (the default; not set in " + cfg.file + (cfg.files.size() > 1 ? " or what it extends)" : ")");
+    if (it->second == "--set") return "(--set) " + key;
+    return it->second + ": " + key;
 }
 
 control::Gains reload_gains(const DaemonConfig& cfg) {

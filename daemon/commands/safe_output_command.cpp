@@ -12,6 +12,7 @@
 #include "suspd/drivers/safe_write.hpp"
 #include "suspd/service/instance_lock.hpp"
 #include "suspd/service/loop_reporter.hpp"
+#include "suspd/service/startup_checks.hpp"
 
 namespace suspd::daemon {
 
@@ -37,6 +38,16 @@ int run_safe_output_command(const SafeOutputArgs& a) {
     if (backend == "sim") {
         spdlog::info("simulated bench: its valve lives inside the daemon process; nothing to write");
         return kExitOk;
+    }
+    if (device_node_missing(cfg.channels.device)) {
+        // Not success: a card whose driver is not loaded still holds its power-on output.
+        // Exit 2 as `suspd run` does for the same cause; the unit's restart decision and
+        // result follow the main process, so this adds a line, not a restart.
+        spdlog::error("the DAQ card is missing: {} does not exist (daq.device, {}); nothing was written. If the "
+                      "card is installed, load its driver (`modprobe ni_pcimio`) and run `suspd safe-output "
+                      "--config {}`; a bench without a card needs `daq.backend: sim` there",
+                      cfg.channels.device, a.config, a.config);
+        return kExitBadInput;
     }
     drivers::SafeOutputSpec spec = drivers::safe_output_spec(cfg.channels);
     spec.force = a.force;

@@ -93,7 +93,7 @@ void add_commands(CLI::App& app, Args& a) {
         ->required();
 
     CLI::App* record = app.add_subcommand("record", "Start or stop a recording")->fallthrough()->require_subcommand(1, 1);
-    record->add_subcommand("start", "Start recording to FILE (relative: in the daemon's recording dir)")
+    record->add_subcommand("start", "Start recording to FILE, in the daemon's recording.dir (relative, or absolute inside it)")
         ->fallthrough()
         ->callback([&] { words = {"record", "start", record_file}; })
         ->add_option("FILE", record_file, "Recording file")

@@ -6,5 +6,6 @@ suspd_test(test_config
     test_extends.cpp
     test_loader_robustness.cpp
     test_sim_bench.cpp
+    test_key_origin.cpp
   LIBS suspd_config
   LABELS unit)

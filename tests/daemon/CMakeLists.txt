@@ -12,7 +12,7 @@ suspd_test(test_histogram SOURCES test_histogram.cpp LIBS ${SUSPD_RT_LIBS} LABEL
 suspd_test(test_loop_timer SOURCES test_loop_timer.cpp LIBS ${SUSPD_RT_LIBS} LABELS unit)
 suspd_test(test_notify SOURCES test_notify.cpp LIBS ${SUSPD_RT_LIBS} LABELS unit)
 suspd_test(test_signals SOURCES test_signals.cpp test_instance_lock.cpp LIBS ${SUSPD_RT_LIBS} LABELS unit)
-suspd_test(test_rt_setup SOURCES test_rt_setup.cpp LIBS ${SUSPD_RT_LIBS} LABELS unit)
+suspd_test(test_rt_setup SOURCES test_rt_setup.cpp test_startup_checks.cpp LIBS ${SUSPD_RT_LIBS} LABELS unit)
 
 # The cross-thread tests again under ThreadSanitizer, on this one target only: its own
 # Catch main and sources compiled with -fsanitize=thread, and no suspd_no_alloc (its

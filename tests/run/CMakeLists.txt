@@ -2,7 +2,8 @@ suspd_test(test_run SOURCES test_supervisor_faults.cpp test_live_gains.cpp test_
            test_loop_no_alloc.cpp test_loop_timing.cpp
            LIBS suspd_service suspd_offline LABELS unit)
 # Whole-process tests: the real daemon on the simulated bench, signalled from outside.
-suspd_test(test_daemon_process SOURCES test_daemon_process.cpp test_daemon_safety.cpp LIBS suspd_recording suspd_protocol LABELS process)
+suspd_test(test_daemon_process SOURCES test_daemon_process.cpp test_daemon_safety.cpp
+           test_daemon_startup.cpp test_record_start.cpp LIBS suspd_recording suspd_protocol LABELS process)
 target_compile_definitions(test_daemon_process PRIVATE SUSPD_BIN="$<TARGET_FILE:suspd>" SUSPCTL_BIN="$<TARGET_FILE:suspctl>")
 add_dependencies(test_daemon_process suspd suspctl)
 

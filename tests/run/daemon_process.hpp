@@ -25,17 +25,22 @@ namespace suspd::test_process {
 
 namespace fs = std::filesystem;
 
-// Starts `args` with stdout and stderr into `log`; returns the pid.
-inline pid_t spawn(std::vector<std::string> args, const std::string& log) {
+// Starts `args` with stdout and stderr into `log`, `env` added to the environment;
+// returns the pid.
+inline pid_t spawn(std::vector<std::string> args, const std::string& log, std::vector<std::string> env = {}) {
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
+    std::vector<char*> envp;
+    for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
+    for (auto& e : env) envp.push_back(e.data());
+    envp.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
     pid_t pid = -1;
-    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&fa);
     REQUIRE(rc == 0);
     return pid;
@@ -51,13 +56,22 @@ struct Daemon {
         return d;
     }
 
-    explicit Daemon(const std::string& name, std::vector<std::string> extra) {
+    // `suspd run` on config/sim.yaml (or `config`), its socket in dir(); `prefix` runs it
+    // under another program (setpriv, prlimit), `env` adds to its environment.
+    struct Options {
+        std::string config = std::string(SUSPD_SOURCE_DIR) + "/config/sim.yaml";
+        std::vector<std::string> prefix, env;
+    };
+    Daemon(const std::string& name, std::vector<std::string> extra) : Daemon(name, std::move(extra), Options{}) {}
+    Daemon(const std::string& name, std::vector<std::string> extra, Options o) {
         log = (dir() / (name + ".log")).string();
-        std::vector<std::string> args = {SUSPD_BIN, "run", "--config", std::string(SUSPD_SOURCE_DIR) + "/config/sim.yaml",
-                                         "--set", "socket.path=" + (dir() / (name + ".sock")).string(),
-                                         "--set", "channels.zero_samples=100"};
+        std::vector<std::string> args = std::move(o.prefix);
+        for (std::string a : {std::string(SUSPD_BIN), std::string("run"), std::string("--config"), o.config,
+                              std::string("--set"), "socket.path=" + (dir() / (name + ".sock")).string(),
+                              std::string("--set"), std::string("channels.zero_samples=100")})
+            args.push_back(std::move(a));
         args.insert(args.end(), extra.begin(), extra.end());
-        pid = spawn(std::move(args), log);
+        pid = spawn(std::move(args), log, std::move(o.env));
     }
 
     std::string log_text() const {

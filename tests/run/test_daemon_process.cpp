@@ -110,7 +110,9 @@ TEST_CASE("a missing card is a clear error, exit 2") {
     const int st = d.wait_exit();
     REQUIRE(WIFEXITED(st));
     CHECK(WEXITSTATUS(st) == 2);
-    CHECK_THAT(d.log_text(), Catch::Contains("/dev/comedi-nonexistent"));
+    CHECK_THAT(d.log_text(), Catch::Contains("the DAQ card is missing: /dev/comedi-nonexistent does not exist "
+                                             "((--set) daq.device)"));
+    CHECK_THAT(d.log_text(), Catch::Contains("pass --backend sim instead of --backend comedi"));
 }
 
 TEST_CASE("a config mistake is a clear error naming file:line:key, exit 2") {
@@ -139,7 +141,7 @@ std::pair<int, std::string> suspctl(const std::string& sock, std::vector<std::st
 
 TEST_CASE("suspctl drives the running daemon: status, disarm, controller, arm, gains, record") {
     const std::string sock = (Daemon::dir() / "ctl.sock").string();
-    Daemon d("ctl", {"--set", "socket.path=" + sock});
+    Daemon d("ctl", {"--set", "socket.path=" + sock, "--set", "recording.dir=" + Daemon::dir().string()});
     REQUIRE(d.wait_log("READY"));
     auto [rc, out] = suspctl(sock, {"status"});
     REQUIRE(rc == 0);

@@ -101,9 +101,22 @@ TEST_CASE("suspd safe-output needs only the valve's part of the config, and refu
     std::ifstream in(log);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     INFO(text);
-    // It went for the device (absent here: the write failed, exit 3) instead of stopping at lambda.
+    // It went for the device (absent here: the card is missing, exit 2 as for `suspd run`)
+    // instead of stopping at lambda.
     CHECK(text.find("lambda") == std::string::npos);
-    CHECK_THAT(text, Catch::Contains("no-such-comedi"));
+    CHECK_THAT(text, Catch::Contains("the DAQ card is missing: " + (dir / "no-such-comedi").string() +
+                                     " does not exist (daq.device, " + (dir / "bench-bad.yaml").string() +
+                                     "); nothing was written"));
+    REQUIRE(WIFEXITED(st));
+    CHECK(WEXITSTATUS(st) == 2);
+    // A node that is there but is no card: the write itself failed, exit 3.
+    std::ofstream(dir / "bench-null.yaml") << "extends: " << SUSPD_SOURCE_DIR << "/config/bench.yaml\n"
+                                           << "daq:\n  device: /dev/null\n"
+                                           << "socket:\n  path: " << (dir / "null.sock").string() << "\n";
+    const pid_t p0 = spawn({SUSPD_BIN, "safe-output", "--config", (dir / "bench-null.yaml").string()}, log);
+    REQUIRE(::waitpid(p0, &st, 0) == p0);
+    INFO(read_text(log));
+    CHECK_THAT(read_text(log), Catch::Contains("cannot open /dev/null"));
     REQUIRE(WIFEXITED(st));
     CHECK(WEXITSTATUS(st) == 3);
 

@@ -46,7 +46,10 @@ std::string read_first_line(const char* path) {
 
 std::string cpu_list_text(const std::vector<int>& cpus) {
     std::string s;
-    for (int c : cpus) s += (s.empty() ? "" : ",") + std::to_string(c);
+    for (int c : cpus) {
+        if (!s.empty()) s += ',';
+        s += std::to_string(c);
+    }
     return s;
 }
 
@@ -98,15 +101,19 @@ std::string diagnose_mlockall(int err) {
         case ENOMEM:
         case EPERM:
             s += "The process lacks CAP_IPC_LOCK and its RLIMIT_MEMLOCK (" + rlimit_text(RLIMIT_MEMLOCK) +
-                 ") is smaller than its memory. Fix: set LimitMEMLOCK=infinity in the systemd unit "
-                 "(or AmbientCapabilities=CAP_IPC_LOCK); from a shell, raise `ulimit -l` via a "
-                 "`memlock unlimited` line in /etc/security/limits.d/.";
+                 ") is smaller than its memory. Fix: set LimitMEMLOCK=infinity in the systemd unit (suspd.service "
+                 "has it); from a shell, `prlimit --memlock=unlimited` or a `memlock unlimited` line in "
+                 "/etc/security/limits.d/.";
             break;
         case EAGAIN:
             s += "Some of the memory could not be locked (a transient shortage or a locked-memory "
-                 "cgroup limit); retry, or check memory.max of the service's cgroup.";
+                 "cgroup limit); retry, or check memory.max of the service's cgroup. The unit needs "
+                 "LimitMEMLOCK=infinity as well (RLIMIT_MEMLOCK: " + rlimit_text(RLIMIT_MEMLOCK) + ").";
             break;
-        default: s += "Unexpected error."; break;
+        default:
+            s += "Unexpected error. The unit needs LimitMEMLOCK=infinity (RLIMIT_MEMLOCK: " +
+                 rlimit_text(RLIMIT_MEMLOCK) + ").";
+            break;
     }
     return s;
 }
@@ -119,8 +126,9 @@ std::string diagnose_sched(int err, int priority) {
             s += "The process has neither CAP_SYS_NICE nor an RLIMIT_RTPRIO >= " + std::to_string(priority) +
                  " (RLIMIT_RTPRIO: " + rlimit_text(RLIMIT_RTPRIO) +
                  "). Fix: set LimitRTPRIO=" + std::to_string(priority) +
-                 " (or higher) in the systemd unit, or AmbientCapabilities=CAP_SYS_NICE, and make sure "
-                 "the unit does not set RestrictRealtime=yes; from a shell, an `rtprio " +
+                 " (or higher) in the systemd unit (CAP_SYS_NICE would lift the ceiling, which is why "
+                 "suspd.service's bounding set leaves it out), and make sure the unit does not set "
+                 "RestrictRealtime=yes; from a shell, an `rtprio " +
                  std::to_string(priority) +
                  "` line in /etc/security/limits.d/. With CONFIG_RT_GROUP_SCHED the service's cgroup "
                  "also needs cpu.rt_runtime_us > 0.";

@@ -3,15 +3,18 @@
 #include <poll.h>
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 
+#include "suspd/config/scenario.hpp"
 #include "suspd/service/backend.hpp"
 #include "suspd/service/exit_codes.hpp"
 #include "suspd/service/fatal_handlers.hpp"
 #include "suspd/service/loop_reporter.hpp"
 #include "suspd/service/notify.hpp"
+#include "suspd/service/startup_checks.hpp"
 #include "suspd/service/status_json.hpp"
 
 namespace suspd::daemon {
@@ -36,10 +39,6 @@ SignalFd open_signals() {
 }
 
 std::unique_ptr<drivers::Daq> open_daq(const config::DaemonConfig& cfg, const std::string& backend) {
-    if (!cfg.supervisor.enabled && backend == "comedi")
-        throw StartupError(kExitBadInput, cfg.file + ": supervisor.enabled: false is refused on the card (the "
-                                                     "supervisor is what makes the valve safe on a fault); only "
-                                                     "the simulated bench may run without it");
     try {
         auto daq = make_daq(cfg, backend);
         daq->open(cfg.channels);  // writes the safe voltage once the device is fully set up
@@ -48,7 +47,10 @@ std::unique_ptr<drivers::Daq> open_daq(const config::DaemonConfig& cfg, const st
     } catch (const config::ConfigError& e) {
         throw StartupError(kExitBadInput, e.what());
     } catch (const drivers::DaqError& e) {
-        throw StartupError(kExitBadInput, e.what());
+        if (backend != "comedi") throw StartupError(kExitBadInput, e.what());
+        if (device_node_missing(cfg.channels.device))  // gone since check_before_start
+            throw StartupError(kExitBadInput, missing_card_message(cfg, ""));
+        throw StartupError(kExitBadInput, std::string(e.what()) + " [" + config::key_origin(cfg, "daq.device") + "]");
     }
 }
 
@@ -99,7 +101,7 @@ Daemon::DaqHolder::~DaqHolder() {
 Daemon::Daemon(const config::DaemonConfig& cfg, const DaemonOptions& opt)
     : cfg_(cfg),
       opt_(opt),
-      backend_(opt.backend.empty() ? cfg.backend : opt.backend),
+      backend_(check_before_start(cfg, opt)),  // refusals that need nothing opened come first
       signals_(open_signals()),
       lock_(instance_lock_path(cfg.socket.path)),
       daq_{open_daq(cfg_, backend_)},
@@ -108,6 +110,8 @@ Daemon::Daemon(const config::DaemonConfig& cfg, const DaemonOptions& opt)
     for (const auto& w : daq_.daq->warnings()) spdlog::warn("{}", w);
 
     spdlog::info("{} backend open; valve at its safe voltage {:.3f} V", backend_, daq_.daq->last_written());
+    if (backend_ == "sim")
+        spdlog::info("simulated bench: scenario {} ({})", cfg_.sim.scenario, config::resolve_scenario(cfg_.sim.scenario));
     // The pipeline, built once: nothing below allocates once the loop runs.
     pipe_ = std::make_unique<Pipeline>(*daq_.daq, cfg_.channels, daemon_pipeline(cfg_, opt_));
 
@@ -146,14 +150,18 @@ void Daemon::check_realtime(RtReport rt) {
     if (rt.all_ok()) return;
     const bool on_card = backend_ == "comedi";
     const bool refuse = on_card && !opt_.allow_degraded;
+    // Only a transient shortage of lockable memory may pass with a restart; every other
+    // failure is the configuration or the environment (exit 2: systemd does not retry).
+    bool transient = true;
     for (const auto* f : rt.failures()) {
+        transient = transient && f->step == "mlockall" && f->err == EAGAIN;
         if (refuse)
             spdlog::error("real-time set-up: {}: {}", f->step, f->detail);
         else
             spdlog::warn("real-time set-up: {}: {}", f->step, f->detail);
     }
     if (refuse)
-        throw StartupError(kExitBadInput,
+        throw StartupError(transient ? kExitRunFailed : kExitBadInput,
                            "refusing to drive the bench without real-time guarantees; fix the above, or pass "
                            "--allow-degraded to run anyway");
     if (on_card) spdlog::warn("RUNNING DEGRADED on real hardware (--allow-degraded): timing is not guaranteed");

@@ -6,6 +6,7 @@
 
 #include "suspd/config/error.hpp"
 #include "suspd/config/gains_text.hpp"
+#include "suspd/service/recording_path.hpp"
 #include "suspd/service/status_json.hpp"
 
 namespace suspd::daemon {
@@ -182,8 +183,9 @@ Reply LoopCommands::reload_gains(const Origin& from) {
 
 Reply LoopCommands::record_start(const std::string& file, const Origin& /*from*/) {
     if (rec_.recording()) return {false, "already recording to " + rec_.path() + ": record stop first", nullptr};
-    std::string path = file;
-    if (!path.empty() && path[0] != '/') path = cfg_.recording.dir + "/" + path;
+    const RecordingPath where = recording_path(cfg_.recording.dir, file);
+    if (!where.ok()) return {false, where.error, nullptr};
+    const std::string& path = where.path;
     if (!rec_.start(path, header_)) return {false, "cannot record to " + path + ": " + rec_.last_error(), nullptr};
     return {true, "", {{"file", path}, {"tick", loop_.ticks()}}};
 }

@@ -1,8 +1,11 @@
 #include "suspd/service/loop_reporter.hpp"
 
+#include <spdlog/pattern_formatter.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
+#include <memory>
 
 namespace suspd::daemon {
 
@@ -29,11 +32,28 @@ void LoopReporter::report(const LoopSnapshot& s, std::chrono::steady_clock::time
     }
 }
 
+namespace {
+// The sd-daemon(3) priority journald reads off the start of each line ("<3>" an error).
+class SyslogPriority final : public spdlog::custom_flag_formatter {
+public:
+    void format(const spdlog::details::log_msg& m, const std::tm&, spdlog::memory_buf_t& dest) override {
+        static constexpr char kPrio[] = {'7', '7', '6', '4', '3', '2', '6'};  // trace, debug, ..., critical, off
+        const auto i = static_cast<std::size_t>(m.level);
+        dest.push_back(i < sizeof kPrio ? kPrio[i] : '6');
+    }
+    std::unique_ptr<custom_flag_formatter> clone() const override { return std::make_unique<SyslogPriority>(); }
+};
+}  // namespace
+
 void setup_logging() {
+    // stderr, as a daemon's diagnostics go (the journal under systemd); stdout stays free.
+    if (spdlog::get("suspd") == nullptr) spdlog::set_default_logger(spdlog::stderr_color_mt("suspd"));
+    auto f = std::make_unique<spdlog::pattern_formatter>();
     if (std::getenv("JOURNAL_STREAM") != nullptr)
-        spdlog::set_pattern("<%l> %v");
+        f->add_flag<SyslogPriority>('*').set_pattern("<%*>%v");
     else
-        spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %l: %v");
+        f->set_pattern("%Y-%m-%d %H:%M:%S.%e %l: %v");
+    spdlog::set_formatter(std::move(f));
 }
 
 }  // namespace suspd::daemon

@@ -1,6 +1,7 @@
 // The daemon's configuration (config/bench.yaml for the bench, config/sim.yaml for the
 // simulated bench): every key has a type, unit, default and bounds; unknown keys are errors.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,7 @@ struct SocketSettings {
 };
 
 struct RecordingSettings {
-    std::string dir = "/var/lib/suspd";  // where relative recording paths go
+    std::string dir = "/var/lib/suspd/recordings";  // absolute; socket `record start` writes only here
     int queue_ticks = 65536;    // telemetry queue capacity (ticks)
     int block_ticks = 256;      // ticks per recording block
     double sync_s = 1.0;        // fdatasync at least this often: a power loss loses at most this (0: at stop only)
@@ -55,7 +56,17 @@ struct DaemonConfig {
     SocketSettings socket{};
     RecordingSettings recording{};
     SimSettings sim{};
+    // Where the values a start-up refusal names were set (kNamedKeys): "file:line", or
+    // "--set"; absent when the default is in force. key_origin() words it.
+    std::map<std::string, std::string> origins;
 };
+
+// The keys whose origin is kept: what the daemon names when it refuses to start.
+inline constexpr const char* kNamedKeys[] = {"daq.backend", "daq.device", "loop.priority", "socket.group",
+                                             "recording.dir"};
+// "config/bench.yaml:47: loop.priority", "(--set) loop.priority", or "loop.priority (the
+// default; not set in config/bench.yaml)".
+std::string key_origin(const DaemonConfig& cfg, const std::string& key);
 
 // Throws ConfigError with file:line:col, key and allowed range, and nothing else.
 // `extends: FILE` (relative to the file saying it) starts from another daemon config:

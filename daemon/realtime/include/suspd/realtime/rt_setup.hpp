@@ -45,6 +45,21 @@ RtStepResult set_cpu_affinity(const std::vector<int>& cpus);
 // Whether the kernel is PREEMPT_RT (/sys/kernel/realtime reads 1).
 RtStepResult check_preempt_rt();
 
+// Whether the calling thread holds capability `cap` (CAP_SYS_NICE, CAP_CHOWN, ...) in its
+// effective set. False when it cannot be asked.
+bool has_capability(int cap) noexcept;
+
+// The ceiling SCHED_FIFO is allowed up to without CAP_SYS_NICE: RLIMIT_RTPRIO (soft).
+struct PriorityCeiling {
+    bool cap_sys_nice = false;  // the ceiling does not apply
+    long soft = 0, hard = 0;    // -1: unlimited
+    bool raised = false;        // the soft limit was raised towards the hard one to fit
+    bool allows(int priority) const noexcept { return cap_sys_nice || soft < 0 || priority <= soft; }
+};
+// Reads the ceiling for `priority`; when the soft limit is below it and the hard one is
+// not, raises the soft one to the hard one (any process may) and says so in `raised`.
+PriorityCeiling priority_ceiling(int priority) noexcept;
+
 // The diagnoses, separate from the calls so their wording can be tested.
 std::string diagnose_mlockall(int err);
 std::string diagnose_sched(int err, int priority);

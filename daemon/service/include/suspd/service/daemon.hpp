@@ -1,7 +1,8 @@
 // `suspd run` as an object: its members are built in the order of the start-up sequence
-// (signals, the instance lock, DAQ at its safe voltage and the fatal-signal handlers, pipeline, recorder, real-time set-up and loop thread,
-// loop commands, control socket) and torn down in reverse, so every way out — a start-up
-// failure, a stop signal, an exception — stops the loop on a safe tick, drains the
+// (the checks that open nothing, startup_checks.hpp; signals, the instance lock, DAQ at its
+// safe voltage and the fatal-signal handlers, pipeline, recorder, real-time set-up and loop
+// thread, loop commands, control socket) and torn down in reverse, so every way out — a
+// start-up failure, a stop signal, an exception — stops the loop on a safe tick, drains the
 // recording and leaves the valve at its safe voltage.
 #pragma once
 #include <memory>

@@ -21,7 +21,8 @@ private:
     std::chrono::steady_clock::time_point next_{};
 };
 
-// Under systemd the journal stamps time and unit; elsewhere keep a timestamp.
+// Logs to stderr. Under systemd (JOURNAL_STREAM) each line starts with its syslog
+// priority, <3> for an error, and the journal stamps time and unit; elsewhere a timestamp.
 void setup_logging();
 
 }  // namespace suspd::daemon
