@@ -1,8 +1,8 @@
 // recording_check FILE — is FILE a complete recording? For the system test, in the guest,
 // after `systemctl stop`: prints one JSON line (ticks, events, first/last tick, tick-number
 // jumps, gaps, tail, whether it opens with record_start and ends with record_stop) and exits
-// 0 only if the file verifies end to end: a clean tail, no gap, at least one tick, tick
-// numbers rising by 1 + missed, and both the start and the stop event.
+// 0 only if the file verifies end to end: a clean tail, no gap, at least one tick, every tick
+// from the first to the last (numbers rising by 1), and both the start and the stop event.
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     const ReadStatus& st = reader.for_each(
         [&](const TickRecord& t) {
             if (ticks == 0) first = t.tick;
-            else if (t.tick != last + 1 + t.missed) ++jumps;
+            else if (t.tick != last + 1) ++jumps;  // a tick is one loop pass: missed slots are not ticks
             last = t.tick;
             ++ticks;
         },

@@ -24,7 +24,7 @@ channels:
     slew: 0.0
   zero_samples: 20
 loop:
-  rate: 200                     # Hz: what the TCG guest holds
+  rate: 100                     # Hz: the system test is about systemd, not timing
   priority: 80                  # = the unit's LimitRTPRIO
   cpu: 1
   controller: smc-ndob
@@ -37,8 +37,8 @@ supervisor:
   acc_limit: 40.0
   position_limit: 0.1
   stuck_s: 0                    # off: comedi_test's undriven inputs are steady by design
-  max_consecutive_overruns: 50  # TCG stalls the guest now and then
-  max_gap_s: 0.25
+  max_consecutive_overruns: 1000  # TCG (and a busy host) stall the guest now and then
+  max_gap_s: 1.0
   max_saturated_s: 2.0
 socket:
   path: /run/suspd/control.sock

@@ -62,17 +62,25 @@ wait_until() {
         sleep 0.1
     done
 }
-# The journal since mark(): every line, including systemd's own about the unit.
-mark() { cursor=$(journalctl -n 0 --show-cursor --no-pager | sed -n 's/^-- cursor: //p'); }
-since_mark() { journalctl -u suspd --no-pager -o cat --after-cursor="$cursor"; }
-journal_has() { since_mark | grep -q -- "$1"; }
-journal_count() { since_mark | grep -c -- "$1"; }
+# The journal since mark(): every line, including systemd's own about the unit. A query that
+# fails (no cursor) fails the check rather than passing a "not in the journal" one.
+mark() {
+    cursor=$(journalctl -n 1 --show-cursor --no-pager -q | sed -n 's/^-- cursor: //p')
+    [ -n "$cursor" ] || say "no journal cursor"
+}
+since_mark() { [ -n "$cursor" ] && journalctl -u suspd --no-pager -o cat --after-cursor="$cursor" >/tmp/journal; }
+journal_has() { since_mark && grep -q -- "$1" /tmp/journal; }
+journal_lacks() { since_mark && ! grep -q -- "$1" /tmp/journal; }
+journal_count_is() { since_mark && [ "$(grep -c -- "$2" /tmp/journal)" = "$1" ]; }
 as_op() { runuser -u op -- "$@"; }
 status_state() { as_op suspctl status 2>/dev/null | tr -d ' \n' | sed -n 's/.*"state":"\([A-Z]*\)".*/\1/p'; }
 is_status() { [ "$(status_state)" = "$1" ]; }
+# The channel layout of systest-bench.yaml: valve on AO 3, the accelerometer's loopback AO 4.
 valve() {
-    bench_emulator --read-valve --valve-ch 3 --device /dev/comedi0 2>/dev/null \
+    bench_emulator --read-valve --valve-ch 3 --accel-ch 4 --device /dev/comedi0 2>/tmp/valve.err \
         | sed -n 's/.*"volts":\([-+0-9.eE]*\).*/\1/p'
+    [ -s /tmp/valve.err ] && sed 's/^/SUSPD-VM bench_emulator: /' /tmp/valve.err >&2
+    true
 }
 # valve_is VOLTS: the read-back within 10 mV (an LSB of +-10 V / 16 bit is 0.3 mV).
 valve_is() {
@@ -134,8 +142,8 @@ mkdir -p /run/systemd/system/suspd.service.d
 printf '[Service]\nRestartSec=5s\n' >/run/systemd/system/suspd.service.d/systest.conf
 systemctl daemon-reload
 
-# Zeroing 300 samples at 200 Hz takes 1.5 s: long enough to see the unit still activating.
-sed -i 's/^  zero_samples: 20$/  zero_samples: 300/' "$CFG"
+# Zeroing 150 samples at 100 Hz takes 1.5 s: long enough to see the unit still activating.
+sed -i 's/^  zero_samples: 20$/  zero_samples: 150/' "$CFG"
 systemctl start --no-block suspd
 # Type=notify: systemd keeps the unit activating, the daemon running, until READY=1.
 seen=0
@@ -153,12 +161,13 @@ check "systemctl start: activating while suspd zeroes (before READY=1), then act
 check "suspctl status answers a member of group suspd: IDLE" is_status IDLE
 check "suspctl status is refused to a user outside group suspd" \
     sh -c '! runuser -u nobody -- suspctl status >/dev/null 2>&1'
-sed -i 's/^  zero_samples: 300$/  zero_samples: 20/' "$CFG"
+sed -i 's/^  zero_samples: 150$/  zero_samples: 20/' "$CFG"
 
 check "suspctl arm: ARMED" arm
 check "armed, the controller drives the valve away from safe (the bias)" valve_is "$BIAS"
 pid=$(prop MainPID)
-dpkg -i "$T/suspd.deb" >/dev/null 2>&1
+# --force-confold: keep the edited bench.yaml without asking (no terminal here).
+dpkg --force-confold -i "$T/suspd.deb" >/dev/null 2>&1
 same_daemon_armed() { [ "$(prop MainPID)" = "$pid" ] && is_status ARMED; }
 check "a reinstall (dpkg's upgrade path) while ARMED leaves the daemon running and ARMED" same_daemon_armed
 
@@ -172,7 +181,7 @@ check "... safe-output logged the write" journal_has "wrote the safe voltage"
 check "systemd restarts the daemon" wait_until 30 is_state active
 check "... once" sh -c "[ \$(systemctl show -p NRestarts --value suspd) = $((r0 + 1)) ]"
 check "... and it comes back IDLE" is_status IDLE
-check "... never ARMED" sh -c "! journalctl -u suspd --no-pager -o cat --after-cursor='$cursor' | grep -q -- '-> ARMED'"
+check "... never ARMED" journal_lacks "-> ARMED"
 
 # ---- 4. The same with an invalid gains file on disk.
 check "armed again" arm
@@ -188,7 +197,7 @@ check "... naming the gains file and its line" journal_has "gains/systest.yaml:2
 sleep 7
 check "... once: no restart loop (exit status 2)" \
     sh -c "is=\$(systemctl show -p NRestarts --value suspd); [ \"\$is\" = $((r0 + 1)) ] && [ \"\$(systemctl show -p ExecMainStatus --value suspd)\" = 2 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = failed ]"
-check "... never ARMED" sh -c "! journalctl -u suspd --no-pager -o cat --after-cursor='$cursor' | grep -q -- '-> ARMED'"
+check "... never ARMED" journal_lacks "-> ARMED"
 check "... and the valve still reads safe" valve_is "$SAFE"
 cp /tmp/gains.good /etc/suspd/gains/systest.yaml
 systemctl reset-failed suspd
@@ -209,10 +218,12 @@ check "... restarted once" sh -c "[ \$(systemctl show -p NRestarts --value suspd
 
 # ---- 6. systemctl stop with a recording.
 REC=/var/lib/suspd/recordings/systest.rec
+check "record start with an absolute path outside the recording directory is refused" \
+    sh -c '! runuser -u op -- suspctl record start /tmp/elsewhere.rec >/dev/null 2>&1'
+check "record start with a name that climbs out of it (../) is refused" \
+    sh -c '! runuser -u op -- suspctl record start ../escape.rec >/dev/null 2>&1'
 check "record start NAME: the recording goes under /var/lib/suspd/recordings" \
     sh -c "runuser -u op -- suspctl record start systest.rec | grep -q '$REC'"
-check "record start outside the recording directory is refused" \
-    sh -c '! runuser -u op -- suspctl record start /tmp/elsewhere.rec >/dev/null 2>&1'
 check "armed while recording" arm
 sleep 2
 mark
@@ -224,8 +235,8 @@ say "recording: $out"
 check "... the recording is complete and readable by group suspd" as_op recording_check "$REC" >/dev/null
 
 # ---- 7. A config error.
-line=$(grep -n '^  rate: 200' "$CFG" | cut -d: -f1)
-sed -i 's/^  rate: 200/  rtae: 200/' "$CFG"
+line=$(grep -n '^  rate: ' "$CFG" | cut -d: -f1)
+sed -i 's/^  rate: /  rtae: /' "$CFG"
 r0=$(restarts)
 mark
 systemctl start suspd >/dev/null 2>&1
@@ -233,7 +244,7 @@ check "a config error: systemctl start fails" is_state failed
 sleep 7
 check "... once: exit status 2, no restart" \
     sh -c "[ \"\$(systemctl show -p ExecMainStatus --value suspd)\" = 2 ] && [ \"\$(systemctl show -p NRestarts --value suspd)\" -le $r0 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = failed ]"
-check "... the daemon ran once" sh -c "[ \$(journalctl -u suspd --no-pager -o cat --after-cursor='$cursor' | grep -c '^Starting ') = 1 ]"
+check "... the daemon ran once" journal_count_is 1 "^Starting "
 check "... and the journal names $CFG:$line" journal_has "$CFG:$line"
 check "... the valve reads safe" valve_is "$SAFE"
 
