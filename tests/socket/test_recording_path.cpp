@@ -57,7 +57,7 @@ TEST_CASE("record start: names that leave recording.dir are refused, naming it",
           "record start: \"" + dir + "/../escape.rec\": a name may not contain \"..\"" + tail);
     CHECK(refusal(dir, "/etc/suspd/bench.yaml") ==
           "record start: \"/etc/suspd/bench.yaml\" is outside the recording directory " + dir +
-              "; give a name relative to it, or an absolute path inside it" + tail);
+              "; give a name relative to it, or an absolute path inside it");
     // A sibling sharing the directory's name as a prefix is outside too.
     CHECK_THAT(refusal(dir, dir + "-other/x.rec"), Catch::Contains("is outside the recording directory " + dir));
     CHECK_FALSE(fs::exists(t / "escape.rec"));
@@ -86,8 +86,7 @@ TEST_CASE("record start: a symbolic link below recording.dir may not lead out of
     fs::create_directory_symlink(dir + "/real", dir + "/alias");
     CHECK(refusal(dir, "out/x.rec") == "record start: \"out/x.rec\": " + dir + "/out resolves to " +
                                            fs::canonical(t / "outside").string() +
-                                           ", outside the recording directory " + dir + " (recordings go in " + dir +
-                                           ")");
+                                           ", outside the recording directory " + dir);
     CHECK_THAT(refusal(dir, "out/new/x.rec"), Catch::Contains("resolves to"));
     CHECK_FALSE(fs::exists(t / "outside/new"));  // nothing created through the link
     CHECK_THAT(refusal(dir, dir + "/out/x.rec"), Catch::Contains("outside the recording directory"));

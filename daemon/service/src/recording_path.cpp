@@ -30,6 +30,9 @@ RecordingPath recording_path(const std::string& dir, const std::string& name) {
     const fs::path root = normal_dir(dir);
     const std::string in_dir = " (recordings go in " + root.string() + ")";
     auto refuse = [&](const std::string& why) { return RecordingPath{"", "record start: " + why + in_dir}; };
+    auto refuse_outside = [&](const std::string& why) {  // `why` names the directory already
+        return RecordingPath{"", "record start: " + why};
+    };
     if (name.empty()) return refuse("an empty name; give a file name");
     // A NUL would cut the name short in open(2), past what was checked here.
     for (const char c : name)
@@ -40,8 +43,8 @@ RecordingPath recording_path(const std::string& dir, const std::string& name) {
     const fs::path target = (n.is_absolute() ? n : root / n).lexically_normal();
     if (!target.has_filename()) return refuse("\"" + name + "\" names a directory, not a file");
     if (!within(target.parent_path(), root))
-        return refuse("\"" + name + "\" is outside the recording directory " + root.string() +
-                      "; give a name relative to it, or an absolute path inside it");
+        return refuse_outside("\"" + name + "\" is outside the recording directory " + root.string() +
+                              "; give a name relative to it, or an absolute path inside it");
 
     std::error_code ec;
     const fs::path real_root = fs::canonical(root, ec);
@@ -58,8 +61,8 @@ RecordingPath recording_path(const std::string& dir, const std::string& name) {
         const fs::path real = fs::canonical(cur, ec);
         if (ec) return refuse(cur.string() + ": " + ec.message());
         if (!within(real, real_root))
-            return refuse("\"" + name + "\": " + cur.string() + " resolves to " + real.string() +
-                          ", outside the recording directory " + root.string());
+            return refuse_outside("\"" + name + "\": " + cur.string() + " resolves to " + real.string() +
+                                  ", outside the recording directory " + root.string());
         if (!fs::is_directory(real, ec)) return refuse("\"" + name + "\": " + cur.string() + " is not a directory");
     }
     return {target.string(), ""};
