@@ -1,7 +1,13 @@
 #!/bin/sh
 # check_lintian.sh DEB: lintian on the package. Prints every tag (E, W, I, P); fails on any
-# error (E:) or when lintian itself fails. The warnings that stay are explained in
-# tests/package/lintian-notes.txt.
+# error (E:) or when lintian itself fails. What bookworm's lintian says and why it stays:
+#   W initial-upload-closes-no-bugs: the package is not in Debian's archive, so no ITP bug.
+#   W no-manual-page (suspd, suspctl): the README and --help are the documentation.
+#   I binary-has-unneeded-section .comment: CPack's strip keeps the compiler's version note.
+#   I hardening-no-bindnow, hardening-no-fortify-functions: the build does not use
+#     dpkg-buildflags (-Wl,-z,now, -D_FORTIFY_SOURCE=2).
+#   I package-supports-alternative-init-but-no-init.d-script: systemd only, by design
+#     (Type=notify, the watchdog and ExecStopPost= safe-output have no sysvinit equivalent).
 set -eu
 [ $# -eq 1 ] || { echo "usage: $0 DEB" >&2; exit 2; }
 command -v lintian >/dev/null || { echo "lintian missing (tools/setup-debian.sh installs it)" >&2; exit 1; }
