@@ -8,8 +8,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
-# A system daemon: the unit runs /usr/bin/suspd with /etc/suspd, and the binary's fallback for
-# installed scenarios is compiled in from the prefix (config/), so install into /usr unless told
+# A system daemon: the unit runs /usr/bin/suspd with /etc/suspd/bench.yaml, and GNUInstallDirs
+# puts the configuration in /etc only for the /usr prefix, so install into /usr unless told
 # otherwise; the Debian package needs exactly that (systemd/CMakeLists.txt checks it).
 if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
   set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "Install prefix" FORCE)

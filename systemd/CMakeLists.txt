@@ -116,7 +116,7 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${CMAKE_CURRENT_BINARY_DIR}/conffiles)
 # Scripts 0755, conffiles 0644, whatever the checkout's modes.
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
-# The package's paths (/etc/suspd, /usr/share/suspd compiled into the binary) assume /usr:
+# The package's paths assume /usr (the configuration in /etc/suspd, where the unit reads it):
 # refuse to build it from a tree configured for another prefix instead of shipping a broken one.
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/cpack_project_config.cmake CONTENT [=[
 if(CPACK_GENERATOR STREQUAL "DEB" AND NOT "@CMAKE_INSTALL_PREFIX@" STREQUAL "/usr")

@@ -83,9 +83,9 @@ for d in /var/lib/suspd /var/lib/suspd/recordings; do
   grep -Eq "^d $d 0750 suspd suspd" "$root/usr/lib/tmpfiles.d/suspd.conf" || fail "tmpfiles: no '$d 0750 suspd suspd'"
 done
 
-# The binary looks for installed scenarios where the package puts them.
+# Built for the /usr prefix: its compiled-in fallback for the installed scenarios.
 LC_ALL=C grep -aq '/usr/share/suspd' "$root/usr/bin/suspd" || fail "usr/bin/suspd was not built for the /usr prefix (no /usr/share/suspd in it)"
-LC_ALL=C grep -aq '/usr/local/share/suspd' "$root/usr/bin/suspd" && fail "usr/bin/suspd looks in /usr/local/share/suspd"
+if LC_ALL=C grep -aq '/usr/local/share/suspd' "$root/usr/bin/suspd"; then fail "usr/bin/suspd was built for /usr/local"; fi
 
 # Debian's documentation files.
 head -n 1 "$root/usr/share/doc/suspd/copyright" | grep -qx 'Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/' \
