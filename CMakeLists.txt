@@ -21,6 +21,9 @@ option(SUSPD_BUILD_BENCH "Build the benchmarks" ON)
 option(SUSPD_SANITIZE "Sanitizer to build with: address, thread, or empty" "")
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# Every symbol bound at load time (-z now, with RELRO): the real-time loop never takes a lazy
+# PLT resolution on a first call, and the GOT is read-only after start-up (lintian's bindnow).
+add_link_options(-Wl,-z,relro -Wl,-z,now)
 if(SUSPD_WERROR)
   add_compile_options(-Werror)
 endif()

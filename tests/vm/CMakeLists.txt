@@ -69,7 +69,7 @@ if(SUSPD_VM_BENCH_EMULATOR AND TARGET suspd_sim AND TARGET suspd_control)
       add_executable(recording_check recording_check.cpp)
       target_link_libraries(recording_check PRIVATE suspd_recording nlohmann_json::nlohmann_json)
       add_test(NAME vm_systemd
-        COMMAND ${SUSPD_VM_DIR}/systest.sh -C ${CMAKE_BINARY_DIR}/vm-cache
+        COMMAND ${SUSPD_VM_DIR}/systest.sh -C ${SUSPD_VM_CACHE_DIR}
           -w ${CMAKE_CURRENT_BINARY_DIR}/vm-work/systemd -d ${CMAKE_BINARY_DIR}/package/suspd.deb -t 360
           $<TARGET_FILE:bench_emulator> $<TARGET_FILE:recording_check>)
       set_tests_properties(vm_systemd PROPERTIES LABELS vm TIMEOUT 540 RESOURCE_LOCK suspd_vm

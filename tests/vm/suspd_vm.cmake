@@ -9,9 +9,19 @@
 # HOST_CHECK, when given, runs on the host after the guest passed, with the serial log's path
 # appended; the test then passes with its status (e.g. a comparison with a host-side run).
 # Like GUEST_COMMAND it is one command line without ';', split into words at spaces.
-# The kernel is downloaded once into ${CMAKE_BINARY_DIR}/vm-cache. TIMEOUT (s, default 240)
+# The kernel is downloaded once into SUSPD_VM_CACHE_DIR (below). TIMEOUT (s, default 240)
 # bounds the qemu run; the CTest timeout adds 60 s for the download and packing.
 set(SUSPD_VM_DIR ${CMAKE_CURRENT_LIST_DIR})
+# The downloaded kernel and the system test's Debian root (~300 MB) outlive a build tree, as any
+# download cache does, so a fresh clone's test run does not fetch them again.
+if(DEFINED ENV{XDG_CACHE_HOME} AND NOT "$ENV{XDG_CACHE_HOME}" STREQUAL "")
+  set(suspd_vm_cache_default "$ENV{XDG_CACHE_HOME}/suspd-vm")
+elseif(DEFINED ENV{HOME} AND NOT "$ENV{HOME}" STREQUAL "")
+  set(suspd_vm_cache_default "$ENV{HOME}/.cache/suspd-vm")
+else()
+  set(suspd_vm_cache_default "${CMAKE_BINARY_DIR}/vm-cache")
+endif()
+set(SUSPD_VM_CACHE_DIR "${suspd_vm_cache_default}" CACHE PATH "Where the VM tests keep the kernel and the Debian root")
 
 function(suspd_vm_test)
   cmake_parse_arguments(V "" "NAME;GUEST_COMMAND;TIMEOUT;HOST_CHECK" "FILES;MODULES" ${ARGN})
@@ -35,7 +45,7 @@ function(suspd_vm_test)
   endif()
   add_test(NAME ${V_NAME}
     COMMAND ${SUSPD_VM_DIR}/vm_test.sh
-      -C ${CMAKE_BINARY_DIR}/vm-cache -w ${CMAKE_CURRENT_BINARY_DIR}/vm-work -n ${V_NAME}
+      -C ${SUSPD_VM_CACHE_DIR} -w ${CMAKE_CURRENT_BINARY_DIR}/vm-work -n ${V_NAME}
       -t ${V_TIMEOUT} ${opts} -c "${V_GUEST_COMMAND}" ${V_FILES})
   math(EXPR ctest_timeout "${V_TIMEOUT} + 60")
   # One VM at a time: each takes both of the machine's cores under TCG.

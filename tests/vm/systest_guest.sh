@@ -71,7 +71,14 @@ mark() {
 since_mark() { [ -n "$cursor" ] && journalctl -u suspd --no-pager -o cat --after-cursor="$cursor" >/tmp/journal; }
 journal_has() { since_mark && grep -q -- "$1" /tmp/journal; }
 journal_lacks() { since_mark && ! grep -q -- "$1" /tmp/journal; }
-journal_count_is() { since_mark && [ "$(grep -c -- "$2" /tmp/journal)" = "$1" ]; }
+journal_count_is() {
+    since_mark || return 1
+    c=$(grep -c -- "$2" /tmp/journal)
+    [ "$c" = "$1" ] && return 0
+    say "$c lines match '$2' since the mark, not $1:"
+    sed 's/^/SUSPD-VM since mark: /' /tmp/journal
+    return 1
+}
 as_op() { runuser -u op -- "$@"; }
 status_state() { as_op suspctl status 2>/dev/null | tr -d ' \n' | sed -n 's/.*"state":"\([A-Z]*\)".*/\1/p'; }
 is_status() { [ "$(status_state)" = "$1" ]; }
@@ -101,7 +108,9 @@ check "dpkg -i suspd.deb succeeds (no network: the root holds its dependencies)"
 check "the package created the system user suspd and the groups suspd and iocard" \
     sh -c 'id suspd && getent group suspd && getent group iocard >/dev/null'
 check "systemd-analyze verify suspd.service passes" systemd-analyze verify suspd.service
-say "$(systemd-analyze security suspd.service 2>/dev/null | tail -n 1)"
+# The exposure report (README quotes it): every line that is not a pass, and the score.
+systemd-analyze security suspd.service 2>/dev/null | grep -v '✓' | sed 's/^/SUSPD-VM security: /'
+
 check "the package left the service disabled and stopped" \
     sh -c '! systemctl is-enabled -q suspd && ! systemctl is-active -q suspd'
 
@@ -244,7 +253,7 @@ check "a config error: systemctl start fails" is_state failed
 sleep 7
 check "... once: exit status 2, no restart" \
     sh -c "[ \"\$(systemctl show -p ExecMainStatus --value suspd)\" = 2 ] && [ \"\$(systemctl show -p NRestarts --value suspd)\" -le $r0 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = failed ]"
-check "... the daemon ran once" journal_count_is 1 "^Starting "
+check "... the daemon ran (and exited) once" journal_count_is 1 "Main process exited"
 check "... and the journal names $CFG:$line" journal_has "$CFG:$line"
 check "... the valve reads safe" valve_is "$SAFE"
 

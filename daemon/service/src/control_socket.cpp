@@ -103,12 +103,18 @@ void ControlSocket::start() {
         if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) != 0)
             fail("control socket " + path_ + ": cannot bind " + tmp, errno);
         if (::chmod(tmp.c_str(), 0660) != 0) fail("control socket " + path_ + ": cannot chmod 0660", errno);
-        if (!group_.empty() && ::chown(tmp.c_str(), static_cast<uid_t>(-1), gid) != 0) {
+        // A new file takes the process's group: chown only when another group is asked for, so
+        // under the unit (Group=suspd, socket.group: suspd) the syscall filter may deny chown.
+        struct stat made {};
+        if (::stat(tmp.c_str(), &made) != 0) fail("control socket " + path_ + ": cannot stat " + tmp, errno);
+        if (!group_.empty() && made.st_gid != gid && ::chown(tmp.c_str(), static_cast<uid_t>(-1), gid) != 0) {
             const int e = errno;
             if (e == EPERM)
                 throw std::runtime_error("control socket " + path_ + ": cannot give it to group \"" + group_ +
                                          "\": this process is not a member of that group (run suspd with Group=" +
-                                         group_ + " or SupplementaryGroups=" + group_ + ")");
+                                         group_ + " or SupplementaryGroups=" + group_ +
+                                         "), or a SystemCallFilter= denies chown (suspd.service allows "
+                                         "none: socket.group must be its Group=)");
             fail("control socket " + path_ + ": cannot chown to group \"" + group_ + "\"", e);
         }
         if (::listen(listen_fd_, 16) != 0) fail("control socket " + path_ + ": listen", errno);
