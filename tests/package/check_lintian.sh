@@ -4,8 +4,10 @@
 #   W initial-upload-closes-no-bugs: the package is not in Debian's archive, so no ITP bug.
 #   W no-manual-page (suspd, suspctl): the README and --help are the documentation.
 #   I binary-has-unneeded-section .comment: CPack's strip keeps the compiler's version note.
-#   I hardening-no-bindnow, hardening-no-fortify-functions: the build does not use
-#     dpkg-buildflags (-Wl,-z,now, -D_FORTIFY_SOURCE=2).
+#   I hardening-no-fortify-functions: the build does not use dpkg-buildflags'
+#     -D_FORTIFY_SOURCE=2 (it links with -z now and RELRO, so hardening-no-bindnow is gone).
+#   I spelling-error-in-binary directtory: the source says "names a directory, not a file";
+#     GCC writes that literal with overlapping immediate stores, and lintian reads the bytes.
 #   I package-supports-alternative-init-but-no-init.d-script: systemd only, by design
 #     (Type=notify, the watchdog and ExecStopPost= safe-output have no sysvinit equivalent).
 set -eu
