@@ -7,6 +7,7 @@
 // connect, no reply in time, or a reply that is not one.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <string>
@@ -88,8 +89,15 @@ void add_commands(CLI::App& app, Args& a) {
         ->required();
     gains->add_subcommand("load", "Load a gains file (YAML), validated like the config")
         ->fallthrough()
-        ->callback([&] { words = {"gains", "load", gains_file}; })
-        ->add_option("FILE", gains_file, "Gains file, as the daemon sees paths")
+        // The daemon's working directory is not the caller's: a relative FILE means the caller's.
+        ->callback([&] {
+            std::error_code ec;
+            const auto abs = std::filesystem::absolute(gains_file, ec);
+            words = {"gains", "load", ec ? gains_file : abs.lexically_normal().string()};
+        })
+        ->add_option("FILE", gains_file,
+                     "Gains file (relative: to this shell's directory). The service reads it itself and "
+                     "cannot see home directories or /tmp: use /etc/suspd/gains/ or /var/lib/suspd/gains/")
         ->required();
 
     CLI::App* record = app.add_subcommand("record", "Start or stop a recording")->fallthrough()->require_subcommand(1, 1);

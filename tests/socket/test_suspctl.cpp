@@ -2,6 +2,7 @@
 // serving a FakeLoop: what it prints, where, and its exit code.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <fcntl.h>
 #include <spawn.h>
@@ -95,6 +96,11 @@ TEST_CASE("suspctl prints the reply's data and exits 0", "[socket][suspctl]") {
         CHECK(suspctl(dir, {"--socket", server.path(), "record", "stop"}).code == 0);
         CHECK(loop.calls() ==
               Calls{"arm", "controller smc", "gains_load /g.yaml", "record_start run1.rec", "record_stop"});
+    }
+    SECTION("gains load FILE relative to the caller: the daemon gets the caller's absolute path") {
+        CHECK(suspctl(dir, {"--socket", server.path(), "gains", "load", "tuned/../g.yaml"}).code == 0);
+        const std::string want = (std::filesystem::current_path() / "g.yaml").string();
+        CHECK(loop.calls() == Calls{"gains_load " + want});
     }
     SECTION("SUSPD_SOCKET names the socket when --socket is not given") {
         const Run r = suspctl(dir, {"disarm"}, {"SUSPD_SOCKET=" + server.path()});

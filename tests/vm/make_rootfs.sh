@@ -32,13 +32,13 @@ if [ -f "$root/.complete" ]; then
     exit 0
 fi
 vm_log "debootstrap $suite into $root (once)"
-rm -rf "$root.tmp"
+vm_as_root rm -rf "$root.tmp"
 include=$(printf '%s' "$pkgs" | tr ' ' ',')
 vm_as_root debootstrap --variant=minbase --include="$include" "$suite" "$root.tmp" "$mirror" \
     >"$cache/rootfs-$key.log" 2>&1 || { tail -n 20 "$cache/rootfs-$key.log" >&2; vm_die "debootstrap failed"; }
 # The downloaded .debs are not needed in the guest.
 vm_as_root rm -rf "$root.tmp/var/cache/apt/archives/"*.deb
-touch "$root.tmp/.complete"
-rm -rf "$root"
-mv "$root.tmp" "$root"
+vm_as_root touch "$root.tmp/.complete"
+vm_as_root rm -rf "$root"
+vm_as_root mv "$root.tmp" "$root"
 echo "ROOTFS=$root"

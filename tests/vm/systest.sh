@@ -7,7 +7,8 @@
 # package, systest_guest.sh, its unit and config, the comedi modules, each FILE) -> an
 # initramfs whose /init (init_systemd.sh) mounts the root under an overlay and starts
 # systemd -> run_vm.sh. Exits with the status systest_guest.sh reports; the serial log is
-# WORK_DIR/vm_systemd.log.
+# WORK_DIR/vm_systemd.log. Run it as root (or with passwordless sudo for debootstrap, and qemu
+# able to read the root's root-only files, e.g. /etc/shadow for useradd in the guest).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"

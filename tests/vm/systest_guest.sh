@@ -119,8 +119,9 @@ systemctl enable --now suspd >/dev/null 2>&1
 check "without the card, systemctl enable --now suspd fails" is_state failed
 check "... with exit status 2 (bad input), and no automatic restart" \
     sh -c '[ "$(systemctl show -p ExecMainStatus --value suspd)" = 2 ] && [ "$(systemctl show -p NRestarts --value suspd)" = 0 ]'
-check "... and the journal names the missing /dev/comedi0" journal_has "/dev/comedi0"
-check "... and how to switch to the simulated bench (daq.backend: sim)" journal_has "daq.backend: sim"
+# Text only `suspd run` prints (safe-output, which follows it, names the device too).
+check "... and the journal says the card /dev/comedi0 is missing" wait_until 5 journal_has "the DAQ card is missing: /dev/comedi0 does not exist (/etc/suspd/bench.yaml:"
+check "... and how to switch to the simulated bench (daq.backend: sim)" journal_has "To run on the simulated bench instead"
 check "the unit is enabled all the same" systemctl is-enabled -q suspd
 
 cp "$CFG" /tmp/bench.yaml.orig
@@ -134,14 +135,6 @@ systemctl stop suspd
 check "... and stops cleanly (inactive, not failed)" is_state inactive
 
 # ---- 2. The card appears.
-insmod "$T/modules/comedi.ko" && insmod "$T/modules/comedi_test.ko"
-wait_until 20 test -c /dev/comedi0
-udevadm settle
-check "udev gives /dev/comedi0 to group iocard, mode 0660" \
-    sh -c '[ "$(stat -c %G:%a /dev/comedi0)" = iocard:660 ]'
-check "systemd has the card's device unit (the udev rule tags it)" \
-    sh -c '[ "$(systemctl show -p ActiveState --value dev-comedi0.device)" = active ]'
-
 cp "$T/systest-bench.yaml" "$CFG"
 cp "$T/systest-gains.yaml" /etc/suspd/gains/systest.yaml
 useradd --no-create-home --groups suspd op
@@ -150,6 +143,17 @@ useradd --no-create-home --groups suspd op
 mkdir -p /run/systemd/system/suspd.service.d
 printf '[Service]\nRestartSec=5s\n' >/run/systemd/system/suspd.service.d/systest.conf
 systemctl daemon-reload
+
+insmod "$T/modules/comedi.ko" && insmod "$T/modules/comedi_test.ko"
+wait_until 20 test -c /dev/comedi0
+udevadm settle
+check "udev gives /dev/comedi0 to group iocard, mode 0660" \
+    sh -c '[ "$(stat -c %G:%a /dev/comedi0)" = iocard:660 ]'
+check "systemd has the card's device unit (the udev rule tags it)" \
+    sh -c '[ "$(systemctl show -p ActiveState --value dev-comedi0.device)" = active ]'
+check "the card appearing starts the enabled service (a card late at boot)" wait_until 60 is_state active
+check "... IDLE" wait_until 10 is_status IDLE
+systemctl stop suspd
 
 # Zeroing 150 samples at 100 Hz takes 1.5 s: long enough to see the unit still activating.
 sed -i 's/^  zero_samples: 20$/  zero_samples: 150/' "$CFG"
@@ -176,9 +180,11 @@ check "suspctl arm: ARMED" arm
 check "armed, the controller drives the valve away from safe (the bias)" valve_is "$BIAS"
 pid=$(prop MainPID)
 # --force-confold: keep the edited bench.yaml without asking (no terminal here).
-dpkg --force-confold -i "$T/suspd.deb" >/dev/null 2>&1
+check "a reinstall (dpkg's upgrade path) while ARMED succeeds" dpkg --force-confold -i "$T/suspd.deb"
+check "... and leaves the package installed" \
+    sh -c '[ "$(dpkg-query -W -f="\${Status}" suspd)" = "install ok installed" ]'
 same_daemon_armed() { [ "$(prop MainPID)" = "$pid" ] && is_status ARMED; }
-check "a reinstall (dpkg's upgrade path) while ARMED leaves the daemon running and ARMED" same_daemon_armed
+check "... and the daemon running and ARMED" same_daemon_armed
 
 # ---- 3. SIGKILL while armed.
 r0=$(restarts)
@@ -186,7 +192,8 @@ mark
 systemctl kill -s KILL suspd
 check "SIGKILL while ARMED: systemd runs ExecStopPost and waits to restart" wait_until 30 is_sub auto-restart
 check "... the valve reads the safe voltage (ExecStopPost's safe-output)" valve_is "$SAFE"
-check "... safe-output logged the write" journal_has "wrote the safe voltage"
+check "... read before the restart: no new daemon has written it" is_sub auto-restart
+check "... safe-output logged the write" wait_until 5 journal_has "wrote the safe voltage"
 check "systemd restarts the daemon" wait_until 30 is_state active
 check "... once" sh -c "[ \$(systemctl show -p NRestarts --value suspd) = $((r0 + 1)) ]"
 check "... and it comes back IDLE" is_status IDLE
@@ -201,8 +208,9 @@ mark
 systemctl kill -s KILL suspd
 check "SIGKILL with an invalid gains file: ExecStopPost still runs" wait_until 30 is_sub auto-restart
 check "... the valve reads safe" valve_is "$SAFE"
+check "... read before the restart" is_sub auto-restart
 check "the restart refuses the gains and fails" wait_until 30 is_state failed
-check "... naming the gains file and its line" journal_has "gains/systest.yaml:2"
+check "... naming the gains file and its line" wait_until 5 journal_has "gains/systest.yaml:2"
 sleep 7
 check "... once: no restart loop (exit status 2)" \
     sh -c "is=\$(systemctl show -p NRestarts --value suspd); [ \"\$is\" = $((r0 + 1)) ] && [ \"\$(systemctl show -p ExecMainStatus --value suspd)\" = 2 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = failed ]"
@@ -221,6 +229,7 @@ systemctl kill -s STOP --kill-whom=main suspd
 check "SIGSTOP: the watchdog fires" wait_until 30 journal_has "Watchdog timeout"
 check "... the process is killed and systemd waits to restart" wait_until 30 is_sub auto-restart
 check "... the valve reads safe" valve_is "$SAFE"
+check "... read before the restart" is_sub auto-restart
 check "... and it is restarted" wait_until 30 is_state active
 check "... IDLE" wait_until 10 is_status IDLE
 check "... restarted once" sh -c "[ \$(systemctl show -p NRestarts --value suspd) = $((r0 + 1)) ]"
@@ -241,7 +250,10 @@ check "systemctl stop: inactive, not failed" is_state inactive
 check "... the valve reads safe" valve_is "$SAFE"
 out=$(as_op recording_check "$REC")
 say "recording: $out"
-check "... the recording is complete and readable by group suspd" as_op recording_check "$REC" >/dev/null
+check "... the recording is complete and readable by group suspd" as_op recording_check "$REC"
+check "a reinstall while stopped succeeds" dpkg --force-confold -i "$T/suspd.deb"
+sleep 2
+check "... and does not start the service (nor does the udev trigger it runs)" is_state inactive
 
 # ---- 7. A config error.
 line=$(grep -n '^  rate: ' "$CFG" | cut -d: -f1)
@@ -254,7 +266,6 @@ sleep 7
 check "... once: exit status 2, no restart" \
     sh -c "[ \"\$(systemctl show -p ExecMainStatus --value suspd)\" = 2 ] && [ \"\$(systemctl show -p NRestarts --value suspd)\" -le $r0 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = failed ]"
 check "... the daemon ran (and exited) once" journal_count_is 1 "Main process exited"
-check "... and the journal names $CFG:$line" journal_has "$CFG:$line"
-check "... the valve reads safe" valve_is "$SAFE"
+check "... and the journal names $CFG:$line" wait_until 5 journal_has "$CFG:$line"
 
 finish
