@@ -1,6 +1,7 @@
 // `suspd run` fitted to its unit: what it refuses before it touches the card (the card
 // missing, a priority above RLIMIT_RTPRIO, the socket's group) and with which exit status,
 // the bench config on the simulated bench, and READY=1 only once it can be served.
+#include <filesystem>
 #include <linux/capability.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -199,8 +200,20 @@ TEST_CASE("socket.group that does not exist, or that the process is not a member
             WARN("skipped: this process may give a file to group root");
             return;
         }
-        const std::string cfg = write("group-root.yaml", "extends: " + kSrc + "/config/sim.yaml\nsocket:\n  group: root\n");
-        Daemon d("notmember", {}, with(cfg, prefix));
+        // nobody may not read the source tree (a clone under /root): give it a copy of the
+        // configs and scenarios it needs, in the test's own directory.
+        namespace fs = std::filesystem;
+        const fs::path copy = Daemon::dir() / "config-copy";
+        fs::remove_all(copy);
+        fs::create_directories(copy);
+        for (const char* f : {"bench.yaml", "sim.yaml"}) fs::copy_file(kSrc + "/config/" + f, copy / f);
+        for (const char* d : {"gains", "scenarios"})
+            fs::copy(kSrc + "/config/" + d, copy / d, fs::copy_options::recursive);
+        const std::string cfg =
+            write("group-root.yaml", "extends: " + (copy / "sim.yaml").string() + "\nsocket:\n  group: root\n");
+        Daemon::Options o = with(cfg, prefix);
+        o.env = {"SUSPD_CONFIG_DIR=" + copy.string()};
+        Daemon d("notmember", {}, o);
         const int st = d.wait_exit();
         INFO(d.log_text());
         CHECK(code(st) == 2);
