@@ -72,8 +72,10 @@ if(SUSPD_VM_BENCH_EMULATOR AND TARGET suspd_sim AND TARGET suspd_control)
         COMMAND ${SUSPD_VM_DIR}/systest.sh -C ${SUSPD_VM_CACHE_DIR}
           -w ${CMAKE_CURRENT_BINARY_DIR}/vm-work/systemd -d ${CMAKE_BINARY_DIR}/package/suspd.deb -t 360
           $<TARGET_FILE:bench_emulator> $<TARGET_FILE:recording_check>)
+      # RUN_SERIAL: the guest's watchdog is 2 s of wall time; with a second test competing for the
+      # two cores the emulated guest stalls more, and a stall is a spurious watchdog kill.
       set_tests_properties(vm_systemd PROPERTIES LABELS vm TIMEOUT 540 RESOURCE_LOCK suspd_vm
-        FIXTURES_REQUIRED suspd_deb)
+        FIXTURES_REQUIRED suspd_deb RUN_SERIAL TRUE)
     endif()
   else()
     message(STATUS "tests/vm: bench_emulator skipped (sim Plant/roads or control metrics not implemented yet)")
