@@ -2,6 +2,7 @@
 #include "suspd/recording/recording.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -70,9 +71,17 @@ bool RecordingReader::open(const std::string& path) {
     header_json_.clear();
     status_ = {};
     offset_ = 0;
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    // O_NONBLOCK: a FIFO given as a recording must not block the open until a writer comes.
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd_ < 0) {
         error_ = path + ": cannot open: " + errno_text(errno);
+        return false;
+    }
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+        error_ = path + (S_ISDIR(st.st_mode) ? ": a directory, not a recording" : ": not a regular file, not a recording");
+        ::close(fd_);
+        fd_ = -1;
         return false;
     }
     if (open_header()) return true;
@@ -231,13 +240,14 @@ bool RecordingReader::next_block(RecordingBlock& out) {
         out.events.clear();
         if (c.kind == BlockKind::Ticks) {
             out.ticks.resize(c.count);
-            std::memcpy(out.ticks.data(), payload_.data(), c.bytes);
+            // A verified block may hold no record: then data() may be null, and memcpy must not see it.
+            if (c.count != 0) std::memcpy(out.ticks.data(), payload_.data(), c.bytes);
             status_.ticks += c.count;
             return true;
         }
         if (c.kind == BlockKind::Events) {
             out.events.resize(c.count);
-            std::memcpy(out.events.data(), payload_.data(), c.bytes);
+            if (c.count != 0) std::memcpy(out.events.data(), payload_.data(), c.bytes);
             status_.events += c.count;
             return true;
         }
