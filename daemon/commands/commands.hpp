@@ -44,4 +44,13 @@ struct SafeOutputArgs {
 void add_safe_output_command(CLI::App& app, SafeOutputArgs& args);
 int run_safe_output_command(const SafeOutputArgs& args);
 
+struct RecordingArgs {
+    std::string file;
+    bool json = false;
+};
+// `suspd recording info REC [--json]`: what a recording holds; 0 intact, 1 damaged but
+// readable (reported as far as it reads), 2 not a recording.
+void add_recording_command(CLI::App& app, RecordingArgs& args);
+int run_recording_command(const CLI::App& app, const RecordingArgs& args);
+
 }  // namespace suspd::daemon

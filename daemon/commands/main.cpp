@@ -12,9 +12,11 @@ int main(int argc, char** argv) {
     SimArgs sim;
     RunArgs run;
     SafeOutputArgs safe;
+    RecordingArgs rec;
     add_sim_command(app, sim);
     add_run_command(app, run);
     add_safe_output_command(app, safe);
+    add_recording_command(app, rec);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -27,6 +29,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("sim")) return run_sim_command(sim);
         if (app.got_subcommand("run")) return run_run_command(run);
         if (app.got_subcommand("safe-output")) return run_safe_output_command(safe);
+        if (app.got_subcommand("recording")) return run_recording_command(app, rec);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "suspd: %s\n", e.what());
         return kExitRunFailed;

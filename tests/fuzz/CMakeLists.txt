@@ -1,5 +1,6 @@
-# Fuzz targets of the config loaders, the --set/request override path and the control
-# protocol (libFuzzer, clang, ASan + UBSan).
+# Fuzz targets of the config loaders, the --set/request override path, the control
+# protocol and the recording reader with `recording info`'s summary (libFuzzer, clang,
+# ASan + UBSan).
 #
 # Two ways in:
 # - from suspd's own build (tests/CMakeLists.txt adds this room): registers CTest tests,
@@ -48,7 +49,19 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   add_library(suspd_protocol STATIC ${SUSPD_FUZZ_PROTOCOL_SOURCES})
   target_include_directories(suspd_protocol PUBLIC ${SUSPD_ROOT}/daemon/protocol/include)
   target_link_libraries(suspd_protocol PUBLIC nlohmann_json::nlohmann_json)
+  # The recording room's reading side, as daemon/CMakeLists builds it, without the writer
+  # thread (recorder.cpp); the tick record's enum names come from realtime's loop_state.cpp.
+  add_library(suspd_recording_read STATIC
+    ${SUSPD_ROOT}/daemon/recording/src/recording_format.cpp ${SUSPD_ROOT}/daemon/recording/src/recording_reader.cpp
+    ${SUSPD_ROOT}/daemon/recording/src/recording_info.cpp ${SUSPD_ROOT}/daemon/recording/src/record_fields.cpp
+    ${SUSPD_ROOT}/daemon/realtime/src/loop_state.cpp)
+  target_include_directories(suspd_recording_read PUBLIC ${SUSPD_ROOT}/daemon/recording/include
+    ${SUSPD_ROOT}/daemon/realtime/include)
+  target_link_libraries(suspd_recording_read PUBLIC suspd_control suspd_drivers nlohmann_json::nlohmann_json)
   if(SUSPD_FUZZ)
+    add_executable(fuzz_recording fuzz_recording.cpp)
+    target_link_libraries(fuzz_recording PRIVATE suspd_recording_read)
+    target_link_options(fuzz_recording PRIVATE -fsanitize=fuzzer)
     foreach(target fuzz_config_loader fuzz_overrides fuzz_protocol)
       add_executable(${target} ${target}.cpp)
       target_link_libraries(${target} PRIVATE suspd_config suspd_protocol)
@@ -76,7 +89,7 @@ set(_fuzz_build ${CMAKE_BINARY_DIR}/fuzz-clang)
 # One build for both targets (a fixture), then each target replays its corpus and fuzzes.
 add_test(NAME fuzz_build COMMAND ${_fuzz_script} ${_fuzz_build} --build)
 set_tests_properties(fuzz_build PROPERTIES LABELS fuzz FIXTURES_SETUP suspd_fuzz_build TIMEOUT 1800)
-foreach(target fuzz_config_loader fuzz_overrides fuzz_protocol)
+foreach(target fuzz_config_loader fuzz_overrides fuzz_protocol fuzz_recording)
   add_test(NAME ${target} COMMAND ${_fuzz_script} ${_fuzz_build} ${target} ${SUSPD_FUZZ_SECONDS})
   set_tests_properties(${target} PROPERTIES LABELS fuzz FIXTURES_REQUIRED suspd_fuzz_build TIMEOUT 600)
 endforeach()

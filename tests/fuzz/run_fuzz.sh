@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the config fuzz targets with clang (ASan + UBSan + libFuzzer) in BUILD_DIR, replays
+# Builds the fuzz targets with clang (ASan + UBSan + libFuzzer) in BUILD_DIR, replays
 # a target's seed corpus, then fuzzes it for SECONDS. Exit status non-zero on any finding
 # (a crash, a sanitizer report, an exception other than ConfigError, a leak, a timeout).
 #
@@ -20,7 +20,7 @@ mkdir -p "$1"
 build=$(cd "$1" && pwd)
 target=$2
 seconds=${3:-30}
-targets=(fuzz_config_loader fuzz_overrides fuzz_protocol)
+targets=(fuzz_config_loader fuzz_overrides fuzz_protocol fuzz_recording)
 cxx=${SUSPD_FUZZ_CXX:-clang++}
 
 build_targets() {

@@ -1,4 +1,6 @@
 // `record start NAME` on the running daemon's socket: inside recording.dir or not at all.
+#include <ctime>
+
 #include "daemon_process.hpp"
 
 using namespace suspd;
@@ -35,4 +37,44 @@ TEST_CASE("record start over the socket: a relative name lands in recording.dir,
     const Read r = read_recording((dir / "day1" / "run.rec").string());
     CHECK(r.ticks.size() > 100);
     CHECK(r.status.tail == daemon::TailState::Clean);
+}
+
+namespace {
+// "YYYY-MM-DDTHH:MM:SS", a prefix of the header's ISO 8601 time: they compare as times do.
+std::string utc_now_seconds() {
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    ::gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+    return buf;
+}
+}  // namespace
+
+TEST_CASE("a recording started over the socket has its own start time and the gains then in force") {
+    const fs::path dir = Daemon::dir() / "recs-header";
+    fs::create_directories(dir);
+    Daemon d("rechdr", {"--set", "recording.dir=" + dir.string()});
+    REQUIRE(d.wait_log("READY"));
+    daemon::ControlClient c((Daemon::dir() / "rechdr.sock").string(), std::chrono::seconds(5));
+    auto ask = [&](const nlohmann::json& j) { return daemon::parse_reply(c.request(j.dump())); };
+    const auto set = ask({{"cmd", "gains_set"}, {"values", {{"lambda", "17"}}}});
+    INFO(set.error);
+    REQUIRE(set.ok);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // start-up's header is older than this
+    const std::string before = utc_now_seconds();
+    REQUIRE(ask({{"cmd", "record_start"}, {"file", "hdr.rec"}}).ok);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    REQUIRE(ask({{"cmd", "record_stop"}}).ok);
+    ::kill(d.pid, SIGTERM);
+    CHECK(WEXITSTATUS(d.wait_exit()) == 0);
+    daemon::RecordingReader rd;
+    REQUIRE(rd.open((dir / "hdr.rec").string()));
+    const nlohmann::json h = nlohmann::json::parse(rd.header_json());
+    CHECK(h["gains"]["lambda"] == 17.0);
+    CHECK(h["controller"] == "smc-ndob");
+    CHECK(h["tick_record"]["fields"].size() == 30);
+    CHECK(h["daq"]["ai"].size() >= 1);
+    // Refreshed at record start, not the daemon's start-up time (ISO 8601 sorts as time does).
+    CHECK(h["start_time"].get<std::string>() >= before);
 }

@@ -2,17 +2,19 @@
 #include <charconv>
 #include <ostream>
 
+#include "suspd/recording/record_fields.hpp"
 #include "suspd/recording/recording.hpp"
 
 namespace suspd::daemon {
 
 
+// The header's field table names the columns, so the CSV and the header always agree.
 const std::vector<std::string_view>& csv_columns() {
-    static const std::vector<std::string_view> cols = {
-        "tick",      "t_ns",      "counter0",   "counter1", "ai0",     "ai1",         "ai2",
-        "ai3",       "x_chassis", "x_wheel",    "x_road",   "acc",     "x1",          "x2",
-        "x3",        "x4",        "d1hat",      "d2hat",    "S",       "u_cmd",       "u_out",
-        "latency_us", "compute_us", "state",    "controller", "fault", "daq_status", "overruns", "saturated", "missed"};
+    static const std::vector<std::string_view> cols = [] {
+        std::vector<std::string_view> c;
+        for (const RecordField& f : tick_fields()) c.push_back(f.name);
+        return c;
+    }();
     return cols;
 }
 

@@ -106,7 +106,7 @@ Daemon::Daemon(const config::DaemonConfig& cfg, const DaemonOptions& opt)
       lock_(instance_lock_path(cfg.socket.path)),
       daq_{open_daq(cfg_, backend_)},
       recorder_(recorder_options(cfg.recording)),
-      header_(recording_header(cfg, backend_).dump()) {
+      header_(recording_header(cfg, backend_, &daq_.daq->ai_slots()).dump()) {
     for (const auto& w : daq_.daq->warnings()) spdlog::warn("{}", w);
 
     spdlog::info("{} backend open; valve at its safe voltage {:.3f} V", backend_, daq_.daq->last_written());

@@ -186,8 +186,20 @@ Reply LoopCommands::record_start(const std::string& file, const Origin& /*from*/
     const RecordingPath where = recording_path(cfg_.recording.dir, file);
     if (!where.ok()) return {false, where.error, nullptr};
     const std::string& path = where.path;
-    if (!rec_.start(path, header_)) return {false, "cannot record to " + path + ": " + rec_.last_error(), nullptr};
+    if (!rec_.start(path, header_now())) return {false, "cannot record to " + path + ": " + rec_.last_error(), nullptr};
     return {true, "", {{"file", path}, {"tick", loop_.ticks()}}};
+}
+
+// The daemon's header with what a recording started now needs: its own start time, the
+// gains in force (changed since start-up, perhaps) and the controller selected.
+std::string LoopCommands::header_now() {
+    nlohmann::json h = nlohmann::json::parse(header_, nullptr, false);
+    if (!h.is_object()) return header_;
+    h["start_time"] = iso_utc_now();
+    h["gains"] = gains_json(gains());
+    const LoopSnapshot s = refresh();
+    if (s.tick != 0) h["controller"] = control::to_string(s.controller);  // else none published yet
+    return h.dump();
 }
 
 Reply LoopCommands::record_stop(const Origin& /*from*/) {

@@ -1,9 +1,13 @@
 #include "suspd/service/status_json.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <ctime>
+#include <vector>
 
 #include "suspd/control/gain_table.hpp"
+#include "suspd/recording/record_fields.hpp"
+#include "suspd/service/build_info.hpp"
 
 namespace suspd::daemon {
 
@@ -60,26 +64,59 @@ nlohmann::json recorder_health_json(const RecorderHealth& h) {
             {"last_sync_ok", h.last_sync_ok}, {"last_error", h.last_error}};
 }
 
-namespace {
-std::string iso_now() {
-    const std::time_t t = std::time(nullptr);
+std::string iso_utc_now() {
+    timespec ts{};
+    ::clock_gettime(CLOCK_REALTIME, &ts);
     std::tm tm{};
-    ::gmtime_r(&t, &tm);
-    char buf[64];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    return buf;
+    ::gmtime_r(&ts.tv_sec, &tm);
+    char buf[40];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+    char out[48];
+    std::snprintf(out, sizeof out, "%s.%03dZ", buf, static_cast<int>(ts.tv_nsec / 1'000'000));
+    return out;
+}
+
+namespace {
+const char* signal_name(drivers::AiSlots::Signal s) {
+    switch (s) {
+        case drivers::AiSlots::Signal::Chassis: return "chassis";
+        case drivers::AiSlots::Signal::Wheel: return "wheel";
+        case drivers::AiSlots::Signal::Road: return "road";
+        case drivers::AiSlots::Signal::Accel: return "accel";
+    }
+    return "unknown";
 }
 }  // namespace
 
-nlohmann::json recording_header(const config::DaemonConfig& cfg, const std::string& backend) {
-    return {{"format", "suspd-recording"},
-            {"suspd_version", "0.1.0"},
-            {"backend", backend},
-            {"rate_hz", cfg.loop.rate_hz},
-            {"config_file", cfg.file},
-            {"config", cfg.text},
-            {"gains", gains_json(cfg.gains)},
-            {"start_time", iso_now()}};
+nlohmann::json ai_slots_json(const drivers::AiSlots& slots) {
+    nlohmann::json a = nlohmann::json::array();
+    for (int i = 0; i < slots.count && i < static_cast<int>(slots.signal.size()); ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const drivers::Poly& p = slots.to_volts[k];
+        std::vector<double> c(p.c.begin(), p.c.begin() + std::clamp(p.order, 0, 3) + 1);
+        a.push_back({{"slot", i},
+                     {"signal", signal_name(slots.signal[k])},
+                     {"to_volts", {{"origin", p.origin}, {"order", p.order}, {"coefficients", c}}}});
+    }
+    return {{"maxdata", slots.maxdata}, {"ai", std::move(a)}};
+}
+
+nlohmann::json recording_header(const config::DaemonConfig& cfg, const std::string& backend,
+                                const drivers::AiSlots* slots) {
+    nlohmann::json j = {{"format", "suspd-recording"},
+                        {"suspd_version", build_version()},
+                        {"build", build_json()},
+                        {"start_time", iso_utc_now()},
+                        {"backend", backend},
+                        {"rate_hz", cfg.loop.rate_hz},
+                        {"controller", cfg.loop.controller},
+                        {"config_file", cfg.file},
+                        {"config_files", cfg.files},
+                        {"config", cfg.text},
+                        {"gains", gains_json(cfg.gains)}};
+    if (slots != nullptr) j["daq"] = ai_slots_json(*slots);
+    j.update(record_layout_json());
+    return j;
 }
 
 }  // namespace suspd::daemon

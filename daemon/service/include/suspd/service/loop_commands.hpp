@@ -41,6 +41,7 @@ private:
     Reply state_change(LoopCommand c, const std::string& what, const Origin& from);
     Reply apply_gains(const control::Gains& g, const std::string& source, const Origin& from);
     void event(std::uint64_t tick, EventKind kind, const std::string& text);
+    std::string header_now();
 
     RtLoop& loop_;
     Recorder& rec_;

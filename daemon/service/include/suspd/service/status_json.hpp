@@ -6,6 +6,7 @@
 
 #include "suspd/config/daemon_config.hpp"
 #include "suspd/control/types.hpp"
+#include "suspd/drivers/daq.hpp"
 #include "suspd/realtime/histogram.hpp"
 #include "suspd/realtime/loop_messages.hpp"
 #include "suspd/recording/recorder.hpp"
@@ -29,7 +30,18 @@ nlohmann::json snapshot_json(const LoopSnapshot& s, double rate_hz);
 //  "last_sync_ok", "last_error"}: a disk filling up shows here (and as recording events).
 nlohmann::json recorder_health_json(const RecorderHealth& h);
 
-// The header every recording of this run carries.
-nlohmann::json recording_header(const config::DaemonConfig& cfg, const std::string& backend);
+// Now, UTC, ISO 8601 with milliseconds: "2026-12-15T05:40:40.123Z".
+std::string iso_utc_now();
+
+// {"maxdata", "ai": [{"slot", "signal", "to_volts": {"origin", "order", "coefficients"}}]}:
+// the card's AI layout and raw -> volts polynomials in force (docs/recording.md).
+nlohmann::json ai_slots_json(const drivers::AiSlots& slots);
+
+// The header every recording of this run carries (docs/recording.md lists its keys):
+// version and build, start time, backend, rate, controller, the effective config and
+// gains, the DAQ's calibration (when `slots` is given) and the record layouts. A
+// recording started later (`record start`) refreshes start_time, controller and gains.
+nlohmann::json recording_header(const config::DaemonConfig& cfg, const std::string& backend,
+                                const drivers::AiSlots* slots = nullptr);
 
 }  // namespace suspd::daemon
