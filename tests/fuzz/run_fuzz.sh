@@ -28,6 +28,10 @@ build_targets() {
   if [[ ! -f "$build/CMakeCache.txt" ]]; then
     CXX=$cxx cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUSPD_FUZZ=ON >"$build/configure.log" 2>&1 ||
       { cat "$build/configure.log" >&2; echo "run_fuzz: configure failed (is libclang-rt-14-dev installed?)" >&2; exit 1; }
+  else
+    # Regenerate first: make has already read the old Makefile when cmake regenerates it
+    # inside the build, so a target added since would be "no rule to make target".
+    cmake "$build" >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 1; }
   fi
   cmake --build "$build" -j"${SUSPD_FUZZ_JOBS:-2}" --target "${targets[@]}"
 }
