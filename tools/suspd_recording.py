@@ -16,6 +16,7 @@ Exit status of the command: 0 intact, 1 damaged but readable, 2 not a recording.
 import json
 import mmap
 import os
+import signal
 import stat
 import struct
 import sys
@@ -247,4 +248,6 @@ def main(argv):
 
 
 if __name__ == "__main__":
+    # Piped into head or less: end quietly when the reader goes away, as a shell tool does.
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     sys.exit(main(sys.argv))
