@@ -15,6 +15,21 @@ vm_as_root() {
     fi
 }
 
+# vm_kernel CACHE_DIR: sets vmlinuz and modules from fetch_kernel.sh (downloading once).
+vm_kernel() {
+    kinfo=$("${here:?}/fetch_kernel.sh" "$1")
+    vmlinuz=$(printf '%s\n' "$kinfo" | sed -n 's/^VMLINUZ=//p')
+    modules=$(printf '%s\n' "$kinfo" | sed -n 's/^MODULES=//p')
+    [ -f "$vmlinuz" ] && [ -d "$modules" ] || vm_die "fetch_kernel.sh gave no kernel: $kinfo"
+}
+
+# vm_module MODULES_DIR NAME: prints the path of NAME.ko (the package has no modules.dep).
+vm_module() {
+    ko=$(find "$1" -name "$2.ko" | head -n 1)
+    [ -n "$ko" ] || vm_die "module $2.ko not found under $1"
+    printf '%s\n' "$ko"
+}
+
 # vm_need_pkgs PKG...: installs the Debian packages that are missing, and only those.
 # `apt-get update` runs only when something is missing, so a provisioned machine stays offline.
 vm_need_pkgs() {

@@ -63,8 +63,7 @@ chmod 755 "$stage/init"
 # Kernel modules, in load order (the package has no modules.dep).
 : >"$stage/etc/suspd-vm/modules"
 for m in $modules; do
-    ko=$(find "$moddir" -name "$m.ko" | head -n 1)
-    [ -n "$ko" ] || vm_die "module $m.ko not found under $moddir"
+    ko=$(vm_module "$moddir" "$m")
     cp "$ko" "$stage/lib/modules/suspd/"
     echo "$m" >>"$stage/etc/suspd-vm/modules"
 done

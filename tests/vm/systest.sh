@@ -31,10 +31,7 @@ shift $((OPTIND - 1))
 [ -n "$cache" ] && [ -n "$work" ] && [ -n "$deb" ] || usage
 [ -f "$deb" ] || vm_die "no package $deb (the package_deb test builds it)"
 
-kinfo=$("$here/fetch_kernel.sh" "$cache")
-vmlinuz=$(printf '%s\n' "$kinfo" | sed -n 's/^VMLINUZ=//p')
-modules=$(printf '%s\n' "$kinfo" | sed -n 's/^MODULES=//p')
-[ -f "$vmlinuz" ] && [ -d "$modules" ] || vm_die "fetch_kernel.sh gave no kernel: $kinfo"
+vm_kernel "$cache"
 rootfs=$("$here/make_rootfs.sh" "$cache" | sed -n 's/^ROOTFS=//p')
 [ -d "$rootfs" ] || vm_die "make_rootfs.sh gave no root filesystem"
 
@@ -47,8 +44,7 @@ mkdir -p "$share/modules"
 cp "$deb" "$share/suspd.deb"
 cp "$here/systest_guest.sh" "$here/suspd-systest.service" "$here/systest-bench.yaml" "$here/systest-gains.yaml" "$share/"
 for m in comedi comedi_test; do
-    ko=$(find "$modules" -name "$m.ko" | head -n 1)
-    [ -n "$ko" ] || vm_die "module $m.ko not found under $modules"
+    ko=$(vm_module "$modules" "$m")
     cp "$ko" "$share/modules/"
 done
 for f in "$@"; do

@@ -32,10 +32,7 @@ done
 shift $((OPTIND - 1))
 [ -n "$cache" ] && [ -n "$work" ] && [ -n "$name" ] && [ -n "$cmd" ] || usage
 
-kinfo=$("$here/fetch_kernel.sh" "$cache")
-vmlinuz=$(printf '%s\n' "$kinfo" | sed -n 's/^VMLINUZ=//p')
-modules=$(printf '%s\n' "$kinfo" | sed -n 's/^MODULES=//p')
-[ -f "$vmlinuz" ] && [ -d "$modules" ] || vm_die "fetch_kernel.sh gave no kernel: $kinfo"
+vm_kernel "$cache"
 
 mkdir -p "$work"
 # shellcheck disable=SC2086  # $kflags holds "-k NAME" pairs without spaces in the names
