@@ -96,6 +96,10 @@ valve_is() {
     [ -n "$v" ] && awk -v a="$v" -v b="$1" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < 0.01) }'
 }
 restarts() { prop NRestarts; }
+restarts_are() { [ "$(restarts)" = "$1" ]; }
+restarts_at_most() { [ "$(restarts)" -le "$1" ]; }
+# The main process exited 2 (bad input) and the unit is left failed.
+failed_with_2() { [ "$(prop ExecMainStatus)" = 2 ] && is_state failed; }
 arm() {
     as_op suspctl arm >/dev/null && wait_until 10 is_status ARMED
 }
@@ -117,8 +121,8 @@ check "the package left the service disabled and stopped" \
 mark
 systemctl enable --now suspd >/dev/null 2>&1
 check "without the card, systemctl enable --now suspd fails" is_state failed
-check "... with exit status 2 (bad input), and no automatic restart" \
-    sh -c '[ "$(systemctl show -p ExecMainStatus --value suspd)" = 2 ] && [ "$(systemctl show -p NRestarts --value suspd)" = 0 ]'
+check "... with exit status 2 (bad input)" failed_with_2
+check "... and no automatic restart" restarts_are 0
 # Text only `suspd run` prints (safe-output, which follows it, names the device too).
 check "... and the journal says the card /dev/comedi0 is missing" wait_until 5 journal_has "the DAQ card is missing: /dev/comedi0 does not exist (/etc/suspd/bench.yaml:"
 check "... and how to switch to the simulated bench (daq.backend: sim)" journal_has "To run on the simulated bench instead"
@@ -169,8 +173,8 @@ while [ "$i" -lt 300 ]; do
     sleep 0.05
 done
 say "seen activating with suspd running $seen times"
-check "systemctl start: activating while suspd zeroes (before READY=1), then active" \
-    sh -c "[ $seen -ge 2 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = active ]"
+check "systemctl start: activating while suspd zeroes (before READY=1)" [ "$seen" -ge 2 ]
+check "... then active" is_state active
 check "suspctl status answers a member of group suspd: IDLE" is_status IDLE
 check "suspctl status is refused to a user outside group suspd" \
     sh -c '! runuser -u nobody -- suspctl status >/dev/null 2>&1'
@@ -195,7 +199,7 @@ check "... the valve reads the safe voltage (ExecStopPost's safe-output)" valve_
 check "... read before the restart: no new daemon has written it" is_sub auto-restart
 check "... safe-output logged the write" wait_until 5 journal_has "wrote the safe voltage"
 check "systemd restarts the daemon" wait_until 30 is_state active
-check "... once" sh -c "[ \$(systemctl show -p NRestarts --value suspd) = $((r0 + 1)) ]"
+check "... once" restarts_are $((r0 + 1))
 check "... and it comes back IDLE" is_status IDLE
 check "... never ARMED" journal_lacks "-> ARMED"
 
@@ -212,8 +216,8 @@ check "... read before the restart" is_sub auto-restart
 check "the restart refuses the gains and fails" wait_until 30 is_state failed
 check "... naming the gains file and its line" wait_until 5 journal_has "gains/systest.yaml:2"
 sleep 7
-check "... once: no restart loop (exit status 2)" \
-    sh -c "is=\$(systemctl show -p NRestarts --value suspd); [ \"\$is\" = $((r0 + 1)) ] && [ \"\$(systemctl show -p ExecMainStatus --value suspd)\" = 2 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = failed ]"
+check "... once: no restart loop" restarts_are $((r0 + 1))
+check "... exit status 2, left failed" failed_with_2
 check "... never ARMED" journal_lacks "-> ARMED"
 check "... and the valve still reads safe" valve_is "$SAFE"
 cp /tmp/gains.good /etc/suspd/gains/systest.yaml
@@ -232,7 +236,7 @@ check "... the valve reads safe" valve_is "$SAFE"
 check "... read before the restart" is_sub auto-restart
 check "... and it is restarted" wait_until 30 is_state active
 check "... IDLE" wait_until 10 is_status IDLE
-check "... restarted once" sh -c "[ \$(systemctl show -p NRestarts --value suspd) = $((r0 + 1)) ]"
+check "... restarted once" restarts_are $((r0 + 1))
 
 # ---- 6. systemctl stop with a recording.
 REC=/var/lib/suspd/recordings/systest.rec
@@ -263,8 +267,8 @@ mark
 systemctl start suspd >/dev/null 2>&1
 check "a config error: systemctl start fails" is_state failed
 sleep 7
-check "... once: exit status 2, no restart" \
-    sh -c "[ \"\$(systemctl show -p ExecMainStatus --value suspd)\" = 2 ] && [ \"\$(systemctl show -p NRestarts --value suspd)\" -le $r0 ] && [ \"\$(systemctl show -p ActiveState --value suspd)\" = failed ]"
+check "... once: exit status 2, left failed" failed_with_2
+check "... no restart" restarts_at_most "$r0"
 check "... the daemon ran (and exited) once" journal_count_is 1 "Main process exited"
 check "... and the journal names $CFG:$line" wait_until 5 journal_has "$CFG:$line"
 
