@@ -39,6 +39,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)
+# MATLAB .mat export of recordings (`suspd export --mat`).
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(Threads REQUIRED)
 
 # Dependencies point one way: daemon -> drivers, sim, control, config.

@@ -17,14 +17,15 @@ function(suspd_room name)
 endfunction()
 
 suspd_room(realtime DEPS suspd_control suspd_drivers suspd_config Threads::Threads)
-suspd_room(recording DEPS suspd_realtime nlohmann_json::nlohmann_json Threads::Threads)
+suspd_room(recording DEPS suspd_realtime nlohmann_json::nlohmann_json Threads::Threads PkgConfig::MATIO)
 suspd_room(protocol DEPS nlohmann_json::nlohmann_json)
 suspd_room(service DEPS suspd_realtime suspd_recording suspd_protocol suspd_config suspd_drivers
   spdlog::spdlog Threads::Threads)
-suspd_room(offline DEPS suspd_realtime suspd_config suspd_sim)
+suspd_room(offline DEPS suspd_realtime suspd_recording suspd_config suspd_sim)
 
 add_executable(suspd commands/main.cpp commands/run_command.cpp commands/sim_command.cpp
-  commands/safe_output_command.cpp commands/recording_command.cpp)
+  commands/safe_output_command.cpp commands/recording_command.cpp commands/replay_command.cpp
+  commands/report_command.cpp commands/export_command.cpp)
 target_link_libraries(suspd PRIVATE suspd_service suspd_offline CLI11::CLI11)
 add_executable(suspctl commands/suspctl.cpp)
 target_link_libraries(suspctl PRIVATE suspd_protocol suspd_control CLI11::CLI11)

@@ -53,4 +53,37 @@ struct RecordingArgs {
 void add_recording_command(CLI::App& app, RecordingArgs& args);
 int run_recording_command(const CLI::App& app, const RecordingArgs& args);
 
+struct ReplayArgs {
+    std::string file;
+    std::string config;                 // replace the recording's own config
+    std::string gains;                  // gain file
+    std::vector<std::string> sets;      // KEY=VALUE overrides
+    std::string controller;             // replay with this controller wherever one was armed
+    bool json = false;
+    std::string record;                 // write the replayed ticks as a new recording
+};
+// `suspd replay REC`: the recording's inputs, flat out, through the same pipeline.
+void add_replay_command(CLI::App& app, ReplayArgs& args);
+int run_replay_command(const ReplayArgs& args);
+
+struct ReportArgs {
+    std::vector<std::string> files;
+    std::string png;
+    bool json = false;
+    std::string weighting;              // empty: metrics.weighting of the recording's config, else iso2631-wk
+};
+// `suspd report REC...`: metrics per armed segment from the measured signals, the figure.
+void add_report_command(CLI::App& app, ReportArgs& args);
+int run_report_command(const ReportArgs& args);
+
+struct ExportArgs {
+    std::string file;
+    std::string csv;
+    std::string mat;
+    std::string events;
+};
+// `suspd export REC --csv FILE | --mat FILE [--events FILE]`.
+void add_export_command(CLI::App& app, ExportArgs& args);
+int run_export_command(const ExportArgs& args);
+
 }  // namespace suspd::daemon

@@ -13,10 +13,16 @@ int main(int argc, char** argv) {
     RunArgs run;
     SafeOutputArgs safe;
     RecordingArgs rec;
+    ReplayArgs replay;
+    ReportArgs report;
+    ExportArgs exp;
     add_sim_command(app, sim);
     add_run_command(app, run);
     add_safe_output_command(app, safe);
     add_recording_command(app, rec);
+    add_replay_command(app, replay);
+    add_report_command(app, report);
+    add_export_command(app, exp);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -30,6 +36,9 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("run")) return run_run_command(run);
         if (app.got_subcommand("safe-output")) return run_safe_output_command(safe);
         if (app.got_subcommand("recording")) return run_recording_command(app, rec);
+        if (app.got_subcommand("replay")) return run_replay_command(replay);
+        if (app.got_subcommand("report")) return run_report_command(report);
+        if (app.got_subcommand("export")) return run_export_command(exp);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "suspd: %s\n", e.what());
         return kExitRunFailed;

@@ -1,0 +1,1 @@
+# tests/report: (being built)
