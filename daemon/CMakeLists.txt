@@ -30,12 +30,12 @@ target_link_libraries(suspd PRIVATE suspd_service suspd_offline CLI11::CLI11)
 add_executable(suspctl commands/suspctl.cpp)
 target_link_libraries(suspctl PRIVATE suspd_protocol suspd_control CLI11::CLI11)
 
-# The build id every recording's header carries (service/src/build_info.cpp): git describe
+# The build id every recording's header carries (recording/src/build_info.cpp): git describe
 # as of configure time, the compiler and the build type.
 execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   OUTPUT_VARIABLE SUSPD_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _git_rc)
 if(NOT _git_rc EQUAL 0 OR SUSPD_GIT_DESCRIBE STREQUAL "")
   set(SUSPD_GIT_DESCRIBE unknown)
 endif()
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/service/src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/recording/src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
   "SUSPD_VERSION=\"${PROJECT_VERSION}\";SUSPD_GIT_DESCRIBE=\"${SUSPD_GIT_DESCRIBE}\";SUSPD_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";SUSPD_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")

@@ -1,5 +1,6 @@
 #include "suspd/config/gains_text.hpp"
 
+#include <charconv>
 #include <cstdio>
 
 #include "suspd/control/gain_table.hpp"
@@ -9,7 +10,13 @@ namespace suspd::config {
 std::string gain_text(const control::GainField& f, double v) {
     char value[32];
     switch (f.type) {
-        case control::GainType::Number: std::snprintf(value, sizeof value, "%g", v); break;
+        case control::GainType::Number: {
+            // Shortest round-trip form: the recording's gain-change event is what replay
+            // applies, so it must give back this exact double ("15", "0.35", "1e-05").
+            const auto r = std::to_chars(value, value + sizeof value - 1, v);
+            *r.ptr = '\0';
+            break;
+        }
         case control::GainType::Flag: std::snprintf(value, sizeof value, "%s", v != 0.0 ? "true" : "false"); break;
         case control::GainType::Choice:
             std::snprintf(value, sizeof value, "%s", f.choices[static_cast<std::size_t>(v)]);

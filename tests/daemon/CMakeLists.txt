@@ -36,9 +36,9 @@ endif()
 # AddressSanitizer, which cannot be combined with TSan.
 if(NOT SUSPD_SANITIZE OR SUSPD_SANITIZE STREQUAL "thread")
   file(GLOB _recording_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/daemon/recording/src/*.cpp)
-  # The threads need the writer and the recorder; the field table, CSV export and info
-  # summary are single-threaded and name enums from control/ and drivers/, not linked here.
-  list(FILTER _recording_src EXCLUDE REGEX "/(record_fields|csv_export|recording_info)\\.cpp$")
+  # The threads need the writer, the reader and the recorder; the rest of the room (field
+  # table, exports, info, replay input) is single-threaded and needs control/ and drivers/.
+  list(FILTER _recording_src INCLUDE REGEX "/(recording_writer|recording_reader|recording_format|recorder)\\.cpp$")
   add_executable(test_spsc_tsan
     ${PROJECT_SOURCE_DIR}/tests/support/catch_main.cpp spsc_threads.cpp recorder_threads.cpp
     ${_recording_src})

@@ -9,6 +9,7 @@
 #include "suspd/drivers/daq.hpp"
 #include "suspd/realtime/histogram.hpp"
 #include "suspd/realtime/loop_messages.hpp"
+#include "suspd/recording/header_json.hpp"
 #include "suspd/recording/recorder.hpp"
 
 namespace suspd::daemon {
@@ -18,10 +19,6 @@ void to_json(nlohmann::json& j, const LatencyFigures& f);
 // {"min","mean","p99","p999","max"} (--stats-json).
 nlohmann::json figures_brief_json(const LatencyFigures& f);
 
-// The gain set, nested as in the gains file ({"lambda":…, "adaptive":{"enabled":…}}),
-// from the one gain table (control/gain_table.hpp).
-nlohmann::json gains_json(const control::Gains& g);
-
 // state, tick, rate_hz, zeroed, controller, latency, overruns, missed_ticks, drops,
 // valve_v, last_fault. The gains in force are added by the caller (they live in LoopCommands).
 nlohmann::json snapshot_json(const LoopSnapshot& s, double rate_hz);
@@ -29,13 +26,6 @@ nlohmann::json snapshot_json(const LoopSnapshot& s, double rate_hz);
 // {"write_errors", "lost_ticks", "lost_events", "failing", "syncs", "sync_errors",
 //  "last_sync_ok", "last_error"}: a disk filling up shows here (and as recording events).
 nlohmann::json recorder_health_json(const RecorderHealth& h);
-
-// Now, UTC, ISO 8601 with milliseconds: "2026-12-15T05:40:40.123Z".
-std::string iso_utc_now();
-
-// {"maxdata", "ai": [{"slot", "signal", "to_volts": {"origin", "order", "coefficients"}}]}:
-// the card's AI layout and raw -> volts polynomials in force (docs/recording.md).
-nlohmann::json ai_slots_json(const drivers::AiSlots& slots);
 
 // The header every recording of this run carries (docs/recording.md lists its keys):
 // version and build, start time, backend, rate, controller, the effective config and

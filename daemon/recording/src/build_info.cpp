@@ -1,7 +1,7 @@
 // The build's identity, passed in by daemon/CMakeLists.txt as definitions on this file only
 // (a new commit then recompiles one file, after a re-configure). Other builds of these
 // sources (the ThreadSanitizer archive) get "unknown".
-#include "suspd/service/build_info.hpp"
+#include "suspd/recording/build_info.hpp"
 
 #ifndef SUSPD_VERSION
 #define SUSPD_VERSION "unknown"
