@@ -7,6 +7,8 @@
 
 #include "commands.hpp"
 #include "suspd/config/daemon_config.hpp"
+#include "suspd/offline/replay.hpp"
+#include "suspd/recording/recording_info.hpp"
 #include "suspd/service/loop_reporter.hpp"
 
 namespace suspd::daemon {
@@ -15,8 +17,11 @@ void add_run_command(CLI::App& app, RunArgs& a) {
     CLI::App* r = app.add_subcommand("run", "Run the real-time controller (the systemd service)");
     DaemonOptions& d = a.daemon;
     r->add_option("--config", a.config, "Daemon configuration (e.g. config/bench.yaml)")->required();
-    r->add_option("--backend", d.backend, "DAQ backend: comedi or sim (default: the config's)")
-        ->check(CLI::IsMember({"comedi", "sim"}));
+    r->add_option("--backend", d.backend, "DAQ backend: comedi, sim or replay (default: the config's)")
+        ->check(CLI::IsMember({"comedi", "sim", "replay"}));
+    r->add_option("--replay-from", d.replay_from,
+                  "With --backend replay: run on this recording's inputs at its rate (its channel map and "
+                  "calibration; until its end unless --duration)");
     r->add_option("--arm", d.arm, "Arm this controller once zeroing is done (passive, smc, smc-ndob)")
         ->check(CLI::IsMember({"passive", "smc", "smc-ndob"}));
     r->add_option("--duration", d.duration_s, "Stop after this many seconds, as SIGTERM would")
@@ -28,8 +33,51 @@ void add_run_command(CLI::App& app, RunArgs& a) {
     r->add_option("--set", a.sets, "Override one config value: KEY=VALUE");
 }
 
-int run_run_command(const RunArgs& a) {
+namespace {
+
+// --backend replay: the recording decides what its raw inputs mean (channel map, zeroing,
+// rate); the config keeps the rest (socket, recording directory, supervisor, gains).
+bool prepare_replay(config::DaemonConfig& cfg, DaemonOptions& d) {
+    if (d.backend != "replay") {
+        if (d.replay_from.empty()) return true;
+        spdlog::error("--replay-from needs --backend replay");
+        return false;
+    }
+    if (d.replay_from.empty()) {
+        spdlog::error("--backend replay needs --replay-from RECORDING");
+        return false;
+    }
+    try {
+        RecordingReader rd;
+        if (!rd.open(d.replay_from)) throw std::runtime_error(rd.error());
+        const RecordedSetup setup = parse_recorded_setup(rd.header_json());
+        const ReplayPlan plan = plan_replay(setup, {});
+        cfg.channels.chassis = plan.map.chassis;
+        cfg.channels.wheel = plan.map.wheel;
+        cfg.channels.road = plan.map.road;
+        cfg.channels.accel = plan.map.accel;
+        cfg.channels.valve = plan.map.valve;
+        cfg.channels.zero_samples = plan.map.zero_samples;
+        if (cfg.loop.rate_hz != setup.rate_hz)
+            spdlog::warn("loop.rate {} Hz replaced by the recording's {} Hz", cfg.loop.rate_hz, setup.rate_hz);
+        cfg.loop.rate_hz = setup.rate_hz;
+        if (d.duration_s == 0.0) {
+            const RecordingInfo info = summarize_recording(d.replay_from);
+            d.duration_s = static_cast<double>(info.ticks) / setup.rate_hz;
+            spdlog::info("replay of {}: {} ticks, {:.3f} s", d.replay_from, info.ticks, d.duration_s);
+        }
+    } catch (const std::exception& e) {
+        spdlog::error("--replay-from {}: {}", d.replay_from, e.what());
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+int run_run_command(const RunArgs& args) {
     setup_logging();
+    RunArgs a = args;
     config::DaemonConfig cfg;
     try {
         std::vector<config::Override> sets;
@@ -39,6 +87,7 @@ int run_run_command(const RunArgs& a) {
         spdlog::error("{}", e.what());
         return kExitBadInput;
     }
+    if (!prepare_replay(cfg, a.daemon)) return kExitBadInput;
     std::unique_ptr<Daemon> daemon;
     try {
         daemon = std::make_unique<Daemon>(cfg, a.daemon);

@@ -4,13 +4,31 @@
 #include "suspd/config/sim_bench.hpp"
 #include "suspd/drivers/comedi_api.hpp"
 #include "suspd/drivers/comedi_daq.hpp"
+#include "suspd/drivers/replay_daq.hpp"
 #include "suspd/drivers/sim_daq.hpp"
+#include "suspd/recording/replay_input.hpp"
 
 namespace suspd::daemon {
 
-std::unique_ptr<drivers::Daq> make_daq(const config::DaemonConfig& cfg, const std::string& backend) {
+std::unique_ptr<drivers::Daq> make_daq(const config::DaemonConfig& cfg, const std::string& backend,
+                                       const std::string& replay_from) {
     if (backend == "comedi")
         return std::make_unique<drivers::ComediDaq>(drivers::real_comedi_api(), cfg.loop.rate_hz);
+    if (backend == "replay") {
+        // The recorded calibration converts the recorded codes; the file is read ahead on
+        // its own thread so that the loop's only I/O stays the (replayed) DAQ.
+        try {
+            RecordingReader rd;
+            if (!rd.open(replay_from)) throw drivers::DaqError(rd.error());
+            drivers::ReplayDaqConfig rc = replay_daq_config(parse_recorded_setup(rd.header_json()));
+            rc.control_rate_hz = cfg.loop.rate_hz;
+            return std::make_unique<drivers::ReplayDaq>(rc, std::make_unique<PrefetchedRecording>(replay_from));
+        } catch (const drivers::DaqError& e) {
+            throw drivers::DaqError("--replay-from " + replay_from + ": " + e.what());
+        } catch (const std::runtime_error& e) {
+            throw drivers::DaqError("--replay-from " + replay_from + ": " + e.what());
+        }
+    }
     // The simulated bench: the scenario's plant, road, sensor realism and faults, behind
     // the bench's own channel map, advancing one period per tick.
     const config::Scenario sc = config::load_scenario(cfg.sim.scenario);

@@ -15,6 +15,7 @@
 #include "suspd/service/loop_reporter.hpp"
 #include "suspd/service/notify.hpp"
 #include "suspd/service/startup_checks.hpp"
+#include "suspd/recording/replay_input.hpp"
 #include "suspd/service/status_json.hpp"
 
 namespace suspd::daemon {
@@ -38,9 +39,10 @@ SignalFd open_signals() {
     return fd;
 }
 
-std::unique_ptr<drivers::Daq> open_daq(const config::DaemonConfig& cfg, const std::string& backend) {
+std::unique_ptr<drivers::Daq> open_daq(const config::DaemonConfig& cfg, const std::string& backend,
+                                       const std::string& replay_from) {
     try {
-        auto daq = make_daq(cfg, backend);
+        auto daq = make_daq(cfg, backend, replay_from);
         daq->open(cfg.channels);  // writes the safe voltage once the device is fully set up
         arm_fatal_handlers(daq.get());
         return daq;
@@ -52,6 +54,23 @@ std::unique_ptr<drivers::Daq> open_daq(const config::DaemonConfig& cfg, const st
             throw StartupError(kExitBadInput, missing_card_message(cfg, ""));
         throw StartupError(kExitBadInput, std::string(e.what()) + " [" + config::key_origin(cfg, "daq.device") + "]");
     }
+}
+
+// A recording of a replayed run says whose inputs it holds, so that it replays in turn.
+std::string daemon_header(const config::DaemonConfig& cfg, const std::string& backend, const drivers::AiSlots* slots,
+                          const std::string& replay_from) {
+    nlohmann::json h = recording_header(cfg, backend, slots);
+    if (backend == "replay") {
+        RecordingReader rd;
+        if (rd.open(replay_from)) {
+            try {
+                h["replayed_backend"] = parse_recorded_setup(rd.header_json()).backend;
+            } catch (const std::runtime_error&) {  // open_daq has read the same header
+            }
+        }
+        h["replay_of"] = replay_from;
+    }
+    return h.dump();
 }
 
 RtLoopOptions loop_options(const config::DaemonConfig& cfg, const DaemonOptions& opt) {
@@ -104,12 +123,13 @@ Daemon::Daemon(const config::DaemonConfig& cfg, const DaemonOptions& opt)
       backend_(check_before_start(cfg, opt)),  // refusals that need nothing opened come first
       signals_(open_signals()),
       lock_(instance_lock_path(cfg.socket.path)),
-      daq_{open_daq(cfg_, backend_)},
+      daq_{open_daq(cfg_, backend_, opt.replay_from)},
       recorder_(recorder_options(cfg.recording)),
-      header_(recording_header(cfg, backend_, &daq_.daq->ai_slots()).dump()) {
+      header_(daemon_header(cfg, backend_, &daq_.daq->ai_slots(), opt.replay_from)) {
     for (const auto& w : daq_.daq->warnings()) spdlog::warn("{}", w);
 
     spdlog::info("{} backend open; valve at its safe voltage {:.3f} V", backend_, daq_.daq->last_written());
+    if (backend_ == "replay") spdlog::info("replaying the inputs of {}", opt_.replay_from);
     if (backend_ == "sim")
         spdlog::info("simulated bench: scenario {} ({})", cfg_.sim.scenario, config::resolve_scenario(cfg_.sim.scenario));
     // The pipeline, built once: nothing below allocates once the loop runs.

@@ -60,7 +60,7 @@ std::string priority_ceiling_problem(const config::DaemonConfig& cfg, const Prio
     const int p = cfg.loop.priority;
     // A simulated bench without any real-time grant (a desktop) has always run degraded;
     // a grant that is too low is a contradiction between the config and the unit.
-    if (c.allows(p) || (backend == "sim" && c.soft == 0)) return "";
+    if (c.allows(p) || (backend != "comedi" && c.soft == 0)) return "";
     const std::string ps = std::to_string(p);
     std::string fix = c.soft >= 1 ? "lower loop.priority to " + limit_text(c.soft) + " or less, or raise" : "raise";
     return config::key_origin(cfg, "loop.priority") + " " + ps +

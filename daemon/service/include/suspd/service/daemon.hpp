@@ -23,7 +23,8 @@
 namespace suspd::daemon {
 
 struct DaemonOptions {
-    std::string backend;      // comedi | sim; empty: the config's daq.backend
+    std::string backend;      // comedi | sim | replay; empty: the config's daq.backend
+    std::string replay_from;  // backend replay: the recording whose inputs the loop reads
     std::string arm;          // controller to arm once zeroing is done; empty: wait IDLE
     double duration_s = 0.0;  // 0: until a stop signal
     std::string record;       // recording file, from the first tick
