@@ -67,7 +67,9 @@ void apply_commands(Pipeline& pipe, const ReplayPlan& plan, const TickRecord& pr
     const bool ctrl_changed = cur.controller != prev.controller;
     const bool armed_now = cur.state == LoopState::Armed;
     const bool armed_before = prev.state == LoopState::Armed;
-    if (armed_before && (!armed_now || ctrl_changed)) t.disarm();
+    // ARMED -> FAULT happens inside a tick (the replay's own supervisor decides); only
+    // ARMED -> IDLE, or a controller change, was a disarm.
+    if (armed_before && (cur.state == LoopState::Idle || (armed_now && ctrl_changed))) t.disarm();
     if (prev.state == LoopState::Fault && cur.state != LoopState::Fault) t.reset_fault();
     if (ctrl_changed && !plan.controller_forced && cur.controller <= 2)
         pipe.select(static_cast<control::ControllerKind>(cur.controller));
@@ -163,11 +165,13 @@ ReplayResult replay_recording(const std::string& path, const ReplayOptions& opt)
     TickRecord prev{}, last_out{};
     bool have_prev = false;
     bool prev_differs = false;
+    bool mid_run = false;
     double sum_du2 = 0.0;
     RecordingBlock b;
     while (rd.next_block(b)) {
         if (b.kind != BlockKind::Ticks) continue;
         for (const TickRecord& r : b.ticks) {
+            if (!have_prev && r.tick != 0) mid_run = true;
             if (!have_prev && r.tick != 0)
                 res.warnings.push_back("the recording starts at tick " + std::to_string(r.tick) +
                                        " (record start during a run): the estimator's and controller's state "
@@ -236,9 +240,10 @@ ReplayResult replay_recording(const std::string& path, const ReplayOptions& opt)
     res.damaged = st.tail != TailState::Clean || !st.gaps.empty();
     res.tail = st.tail == TailState::Clean ? "clean" : std::string(to_string(st.tail)) + ": " + st.message;
     if (!st.gaps.empty()) res.warnings.push_back(std::to_string(st.gaps.size()) + " damaged region(s) skipped");
-    res.identical = res.ticks > 0 && res.differing_ticks == 0;
+    // Identical: the same valve output and the same supervisor state at every tick.
+    res.identical = res.ticks > 0 && res.differing_ticks == 0 && res.supervisor_differences == 0;
     res.identity_expected = same_build && !plan.gains_overridden && !plan.controller_forced && plan.notes.empty() &&
-                            res.gaps == 0 && !res.damaged && (res.ticks == 0 || res.recorded.ticks == res.ticks);
+                            res.gaps == 0 && !res.damaged && !mid_run && (res.ticks == 0 || res.recorded.ticks == res.ticks);
     res.rms_du = res.ticks > 0 ? std::sqrt(sum_du2 / static_cast<double>(res.ticks)) : 0.0;
     if (out.is_open()) {
         for (const GainEvent& g : gain_events)

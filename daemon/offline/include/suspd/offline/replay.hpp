@@ -58,7 +58,7 @@ struct ValveFigures {
 
 struct ReplayResult {
     std::string path;
-    bool identical = false;              // every compared u_out bit-identical
+    bool identical = false;              // every u_out bit-identical, every state and fault the same
     bool identity_expected = false;      // same build, own config and gains, from tick 0, no gaps
     std::uint64_t ticks = 0;             // ticks compared
     std::uint64_t differing_ticks = 0;
