@@ -41,6 +41,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)
 # MATLAB .mat export of recordings (`suspd export --mat`).
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# The recording's block CRC (zlib's crc32).
+find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
 # Dependencies point one way: daemon -> drivers, sim, control, config.

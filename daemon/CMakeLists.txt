@@ -17,7 +17,7 @@ function(suspd_room name)
 endfunction()
 
 suspd_room(realtime DEPS suspd_control suspd_drivers suspd_config Threads::Threads)
-suspd_room(recording DEPS suspd_realtime nlohmann_json::nlohmann_json Threads::Threads PkgConfig::MATIO)
+suspd_room(recording DEPS suspd_realtime nlohmann_json::nlohmann_json Threads::Threads PkgConfig::MATIO ZLIB::ZLIB)
 suspd_room(protocol DEPS nlohmann_json::nlohmann_json)
 suspd_room(service DEPS suspd_realtime suspd_recording suspd_protocol suspd_config suspd_drivers
   spdlog::spdlog Threads::Threads)

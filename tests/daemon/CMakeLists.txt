@@ -46,7 +46,7 @@ if(NOT SUSPD_SANITIZE OR SUSPD_SANITIZE STREQUAL "thread")
     ${PROJECT_SOURCE_DIR}/daemon/recording/include)
   target_compile_options(test_spsc_tsan PRIVATE -fsanitize=thread -fno-omit-frame-pointer -g -O1)
   target_link_options(test_spsc_tsan PRIVATE -fsanitize=thread)
-  target_link_libraries(test_spsc_tsan PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json Threads::Threads)
+  target_link_libraries(test_spsc_tsan PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json Threads::Threads ZLIB::ZLIB)
   add_test(NAME spsc_tsan COMMAND test_spsc_tsan)
   set_tests_properties(spsc_tsan PROPERTIES LABELS tsan
     ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:abort_on_error=1:second_deadlock_stack=1")

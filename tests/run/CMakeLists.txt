@@ -27,7 +27,7 @@ if(SUSPD_TSAN_TESTS AND NOT SUSPD_SANITIZE)
   target_compile_options(suspd_tsan_all PUBLIC -fsanitize=thread -fno-omit-frame-pointer -O1 -g)
   target_link_options(suspd_tsan_all PUBLIC -fsanitize=thread)
   target_link_libraries(suspd_tsan_all PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json
-    CLI11::CLI11 PkgConfig::COMEDI PkgConfig::MATIO Threads::Threads)
+    CLI11::CLI11 PkgConfig::COMEDI PkgConfig::MATIO ZLIB::ZLIB Threads::Threads)
   add_executable(test_run_tsan ${PROJECT_SOURCE_DIR}/tests/support/catch_main.cpp
     ${PROJECT_SOURCE_DIR}/tests/support/no_alloc.cpp test_live_gains.cpp test_loop_no_alloc.cpp
     test_loop_timing.cpp ${PROJECT_SOURCE_DIR}/tests/socket/test_control_socket.cpp

@@ -3,9 +3,9 @@
 
 #include <fcntl.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <cerrno>
 #include <charconv>
@@ -22,29 +22,19 @@ static_assert(std::endian::native == std::endian::little, "the format is little-
 static_assert(sizeof(TickRecord) == 168, "TickRecord layout changed: bump kFormatVersion");
 static_assert(sizeof(EventRecord) == 136);
 
-namespace {
-
-// ---- CRC-32 table, built at compile time from the reflected polynomial.
-constexpr std::array<std::uint32_t, 256> make_crc_table() {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-        std::uint32_t c = i;
-        for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
-        t[i] = c;
-    }
-    return t;
-}
-constexpr auto kCrcTable = make_crc_table();
-
-
-}  // namespace
-
-
+// CRC-32 by zlib (the same IEEE polynomial and convention, crc32(0, ...) of "123456789" is
+// 0xCBF43926): a byte-wise table made reading a recording CRC-bound (84 % of a replay's
+// time; zlib's braided code is several times faster) and zlib is in every Debian system.
 std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc) noexcept {
-    const auto* p = static_cast<const unsigned char*>(data);
-    crc = ~crc;
-    for (std::size_t i = 0; i < n; ++i) crc = kCrcTable[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
-    return ~crc;
+    const auto* p = static_cast<const Bytef*>(data);
+    uLong c = crc;
+    while (n > 0) {  // zlib takes uInt lengths
+        const uInt chunk = n > (1u << 30) ? (1u << 30) : static_cast<uInt>(n);
+        c = ::crc32(c, p, chunk);
+        p += chunk;
+        n -= chunk;
+    }
+    return static_cast<std::uint32_t>(c);
 }
 
 const char* to_string(EventKind k) noexcept {
