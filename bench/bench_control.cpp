@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "suspd/control/controller_factory.hpp"
@@ -99,4 +100,22 @@ TEST_CASE("control tick (median of batches)", "[bench]") {
     std::printf("control tick: median %.1f ns, min %.1f ns, max %.1f ns (batches of %d, target <= 250 ns)\n",
                 median, ns_per_tick.front(), ns_per_tick.back(), kBatch);
     CHECK(median <= 250.0);
+}
+
+TEST_CASE("metrics add, per weighting (Catch2 BENCHMARK: mean)", "[bench]") {
+    // The accumulator alone: Eq. (46)'s two sections or Annex A's three/four, plus the
+    // 1 s MTVV ring; at the plant's 10 kHz this runs 10 times per control tick.
+    for (Weighting w : {Weighting::PaperEq46, Weighting::Iso2631Wk, Weighting::Iso2631Wd}) {
+        MetricsAccumulator m(10000.0, 0.04, w);
+        std::array<double, 1000> acc{};
+        for (std::size_t k = 0; k < acc.size(); ++k) acc[k] = std::sin(0.0377 * static_cast<double>(k));
+        std::size_t i = 0;
+        BENCHMARK(std::string("metrics.add, ") + to_string(w)) {
+            MetricsSample s;
+            s.acc = acc[i];
+            i = (i + 1) % acc.size();
+            m.add(s);
+            return m.samples();
+        };
+    }
 }

@@ -67,3 +67,6 @@ socket:
   group: suspd                    # operators join group suspd; the daemon must be a member
 recording:
   dir: /var/lib/suspd/recordings  # the unit's StateDirectory=; `record start NAME` stays in it
+metrics:                        # the comfort figures `suspd report` gives for a recording
+  weighting: iso2631-wk         # ISO 2631-1 Annex A Wk (vertical, seated; needs >= 500 Hz recordings);
+                                # iso2631-wd (horizontal), or paper-eq46 (the paper's Eq. (46), as `suspd sim`)

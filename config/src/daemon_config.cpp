@@ -119,6 +119,15 @@ void read_service(Reader& top, DaemonConfig& c) {
     simr.finish();
 }
 
+void read_metrics_section(Reader& top, DaemonConfig& c) {
+    // Not checked against loop.rate: the daemon computes no weighted figures itself, and
+    // slower test rigs (the VM's 100-200 Hz) are valid configs; a recording slower than
+    // control::min_sample_rate is refused when it is weighted (WeightingFilter).
+    Reader met = top.section("metrics");
+    detail::read_metrics(met, c.metrics_weighting);
+    met.finish();
+}
+
 // Where each of kNamedKeys was set, for the start-up refusals that name it.
 void note_origins(const detail::ConfigTree& tree, const std::string& path, DaemonConfig& c) {
     const YAML::Node& root = tree.root;  // const: a lookup must not insert the key
@@ -150,6 +159,7 @@ DaemonConfig load(const std::string& path, const std::vector<Override>& sets) {
     read_gains_and_estimator(top, c);
     read_supervisor(top, c.supervisor);
     read_service(top, c);
+    read_metrics_section(top, c);
     top.finish();
     note_origins(tree, path, c);
     // What a recording keeps: the config in force, in one piece; gains_file as resolved,

@@ -143,6 +143,11 @@ Scenario load(const std::string& name_or_file, const ScenarioOptions& opt) {
     detail::read_estimator(est, sc.estimator);
     est.finish();
     detail::read_faults(top, "faults", sc.faults);
+    Reader met = top.section("metrics");
+    detail::read_metrics(met, sc.metrics_weighting);
+    // The truth metrics are taken at every plant substep (sim_run.cpp).
+    detail::check_weighting_rate(met, sc.metrics_weighting, sc.plant_rate_hz, "sim.plant_rate");
+    met.finish();
     top.finish();
     return sc;
 }

@@ -21,5 +21,10 @@ void read_faults(Reader& parent, const std::string& key, std::vector<drivers::Fa
 void read_channels(Reader& r, drivers::ChannelMap& m);
 // The bench's wiring, the same numbers as config/bench.yaml's `channels:`.
 void bench_wiring_defaults(drivers::ChannelMap& m);
+// `metrics:` (weighting: paper-eq46 | iso2631-wk | iso2631-wd) onto `w` (its default).
+void read_metrics(Reader& r, control::Weighting& w);
+// Fails at `weighting` when `w` cannot be built at `fs_hz`, the rate named by `rate_key`
+// (control::min_sample_rate: Annex A needs 500 Hz).
+void check_weighting_rate(const Reader& r, control::Weighting w, double fs_hz, const std::string& rate_key);
 
 }  // namespace suspd::config::detail

@@ -1,19 +1,36 @@
 #include "suspd/control/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace suspd::control {
 
-MetricsAccumulator::MetricsAccumulator(double fs, double xR) : weight_(fs), xR_(xR) {
+namespace {
+// The MTVV window: round(fs * 1 s) samples, at least one.
+std::size_t window_samples(double fs) {
+    if (!std::isfinite(fs) || fs <= 0.0) throw std::invalid_argument("MetricsAccumulator: fs must be finite and > 0");
+    const double n = std::round(fs * 1.0);
+    if (n > 1e8) throw std::invalid_argument("MetricsAccumulator: fs above 1e8 Hz (the 1 s MTVV window)");
+    return n < 1.0 ? 1 : static_cast<std::size_t>(n);
+}
+}  // namespace
+
+MetricsAccumulator::MetricsAccumulator(double fs, double xR, Weighting w)
+    : weight_(w, fs), xR_(xR), dt_(1.0 / fs), ring_(window_samples(fs), 0.0) {
     if (!std::isfinite(xR) || xR <= 0.0)
         throw std::invalid_argument("MetricsAccumulator: xR must be finite and > 0");
 }
 
+Weighting MetricsAccumulator::weighting() const noexcept { return weight_.weighting(); }
+
 void MetricsAccumulator::reset() noexcept {
     weight_.reset();
     n_ = rejected_ = n_sat_ = n_lift_ = 0;
-    sum_sq_ = sum_sq_w_ = 0.0;
+    sum_sq_ = sum_sq_w_ = sum_4_w_ = peak_w_ = 0.0;
+    for (double& v : ring_) v = 0.0;
+    head_ = 0;
+    win_sum_ = fresh_ = win_max_ = 0.0;
     peak_ = Metrics{};
 }
 
@@ -26,9 +43,25 @@ void MetricsAccumulator::add(const MetricsSample& s) noexcept {
         return;
     }
     ++n_;
-    const double aw = weight_.step(s.acc);  // Eq. (46)
+    const double aw = weight_.step(s.acc);  // Eq. (46) or Annex A Eq. (A.5)
+    const double aw2 = aw * aw;
     sum_sq_ += s.acc * s.acc;
-    sum_sq_w_ += aw * aw;
+    sum_sq_w_ += aw2;
+    sum_4_w_ += aw2 * aw2;  // VDV, ISO 2631-1 Eq. (6): the integral of aw^4 dt, times 1/dt
+    peak_w_ = std::fmax(peak_w_, std::fabs(aw));
+
+    // Running sum of aw^2 over the last round(fs) samples, ISO 2631-1 Eq. (4) (linear form).
+    win_sum_ += aw2 - ring_[head_];
+    ring_[head_] = aw2;
+    fresh_ += aw2;
+    if (++head_ == ring_.size()) {
+        head_ = 0;
+        win_sum_ = fresh_;  // the ring holds exactly what fresh_ summed: no drift carried on
+        fresh_ = 0.0;
+    }
+    // Only whole windows count: a partial one would be an RMS over less than 1 s.
+    if (static_cast<std::size_t>(n_) >= ring_.size()) win_max_ = std::fmax(win_max_, win_sum_);
+
     peak_.peak_acc = std::fmax(peak_.peak_acc, std::fabs(s.acc));
     peak_.peak_x1 = std::fmax(peak_.peak_x1, std::fabs(s.x1));
     peak_.peak_rsd = std::fmax(peak_.peak_rsd, std::fabs(s.deflection) / xR_);            // Eq. (A.1)
@@ -45,7 +78,20 @@ Metrics MetricsAccumulator::result() const noexcept {
     m.rms_acc_w = std::sqrt(sum_sq_w_ / n);
     m.sat_frac = static_cast<double>(n_sat_) / n;
     m.liftoff_frac = static_cast<double>(n_lift_) / n;
+    m.crest_factor = m.rms_acc_w > 0.0 ? peak_w_ / m.rms_acc_w : 0.0;  // ISO 2631-1 6.2.1
+    const auto len = static_cast<double>(ring_.size());
+    if (static_cast<std::size_t>(n_) >= ring_.size())
+        m.mtvv = std::sqrt(std::fmax(win_max_, 0.0) / len);  // Eq. (4): the largest 1 s RMS
+    else
+        m.mtvv = m.rms_acc_w;  // shorter than 1 s: the RMS over what there is
+    m.vdv = std::sqrt(std::sqrt(sum_4_w_ * dt_));  // Eq. (6), m/s^1.75
     return m;
+}
+
+double MetricsAccumulator::running_rms() const noexcept {
+    if (n_ == 0) return 0.0;
+    const std::size_t len = std::min(static_cast<std::size_t>(n_), ring_.size());
+    return std::sqrt(std::fmax(win_sum_, 0.0) / static_cast<double>(len));
 }
 
 long MetricsAccumulator::samples() const noexcept { return n_; }

@@ -7,5 +7,6 @@ suspd_test(test_config
     test_loader_robustness.cpp
     test_sim_bench.cpp
     test_key_origin.cpp
+    test_metrics_weighting.cpp
   LIBS suspd_config
   LABELS unit)

@@ -86,6 +86,7 @@ inline void check_same_config(const suspd::config::DaemonConfig& a, const suspd:
     CHECK(a.recording.block_ticks == b.recording.block_ticks);
     CHECK(a.sim.scenario == b.sim.scenario);
     CHECK(a.sim.repeat == b.sim.repeat);
+    CHECK(a.metrics_weighting == b.metrics_weighting);
 }
 
 }  // namespace suspd_test

@@ -12,5 +12,6 @@ suspd_test(suspd_control_tests
     test_estimator.cpp
     test_metrics.cpp
     test_no_alloc.cpp
+    test_weighting.cpp
   LIBS suspd_control
   LABELS unit control)

@@ -1,4 +1,4 @@
-// No heap allocation on the control tick: estimator + each controller + metrics.
+// No heap allocation on the control tick: estimator + each controller + metrics (every weighting).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -27,6 +27,10 @@ TEST_CASE("control/no_alloc: 10000 ticks of estimator, every controller and metr
         make_controller(ControllerKind::SmcNdob, DesignModel{}, ValveRange{}, adaptive, Ts),
     };
     MetricsAccumulator metrics(1.0 / Ts, 0.04);
+    // One accumulator per weighting: Annex A's four sections and the 1 s MTVV ring
+    // (allocated here, in the constructor) on the same tick.
+    MetricsAccumulator metrics_wk(1.0 / Ts, 0.04, Weighting::Iso2631Wk);
+    MetricsAccumulator metrics_wd(1.0 / Ts, 0.04, Weighting::Iso2631Wd);
 
     suspd::test::NoAllocScope guard;
     double u_applied[4] = {5.0, 5.0, 5.0, 5.0};
@@ -61,11 +65,20 @@ TEST_CASE("control/no_alloc: 10000 ticks of estimator, every controller and metr
                 s.static_load = 35.5 * 9.81;
                 s.saturated = out.saturated;
                 metrics.add(s);
+                metrics_wk.add(s);
+                metrics_wd.add(s);
+                if (k == 7000) metrics_wk.reset();  // reset too, mid-run
             }
         }
     }
     const Metrics r = metrics.result();
+    const Metrics rk = metrics_wk.result();
+    const Metrics rd = metrics_wd.result();
     REQUIRE(guard.allocations() == 0);
     CHECK(metrics.samples() == 10000);
     CHECK(r.rms_acc > 0.0);
+    CHECK(metrics_wk.samples() == 2999);  // samples 7001..9999, after the reset at 7000
+    CHECK(rk.mtvv > 0.0);
+    CHECK(rd.vdv > 0.0);
+    CHECK(rd.crest_factor > 0.0);
 }

@@ -8,6 +8,7 @@
 #include "suspd/config/error.hpp"
 #include "suspd/config/supervisor_limits.hpp"
 #include "suspd/control/estimator.hpp"
+#include "suspd/control/iso2631.hpp"
 #include "suspd/control/types.hpp"
 #include "suspd/drivers/channel_map.hpp"
 
@@ -56,6 +57,9 @@ struct DaemonConfig {
     SocketSettings socket{};
     RecordingSettings recording{};
     SimSettings sim{};
+    // `metrics.weighting`: what `suspd report` weights bench recordings with; Annex A's
+    // Wk by default (it needs recordings at >= 500 Hz, control::min_sample_rate).
+    control::Weighting metrics_weighting = control::Weighting::Iso2631Wk;
     // Where the values a start-up refusal names were set (kNamedKeys): "file:line", or
     // "--set"; absent when the default is in force. key_origin() words it.
     std::map<std::string, std::string> origins;

@@ -6,6 +6,7 @@
 
 #include "suspd/config/error.hpp"
 #include "suspd/control/estimator.hpp"
+#include "suspd/control/iso2631.hpp"
 #include "suspd/control/types.hpp"
 #include "suspd/drivers/sim_faults.hpp"
 #include "suspd/sim/plant.hpp"
@@ -40,6 +41,9 @@ struct Scenario {
     control::EstimatorParams estimator{};
     std::string feedback = "estimate";  // estimate | truth (true-state feedback, for studies)
     std::vector<drivers::Fault> faults;
+    // `metrics.weighting`: the paper's Eq. (46) by default, so `suspd sim` is the paper's
+    // comparison; iso2631-wk / iso2631-wd need sim.plant_rate >= 500 Hz.
+    control::Weighting metrics_weighting = control::Weighting::PaperEq46;
 };
 
 // Resolves NAME (config/scenarios/NAME.yaml) or a path to a file.
