@@ -8,7 +8,7 @@ PKGS=(
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev catch2
   libcomedi-dev libcomedi0
   libcli11-dev nlohmann-json3-dev
-  libmatio-dev
+  libmatio-dev zlib1g-dev
   clang libclang-rt-14-dev
   python3 python3-numpy python3-matplotlib python3-scipy
   # The Debian package (cmake --build build --target package) and its tests: dpkg-shlibdeps and

@@ -22,6 +22,8 @@ struct SimArgs {
     std::vector<std::string> sets;
     bool json = false;
     std::string trace_dir;
+    std::string record;     // one controller's run as a recording
+    std::string road_from;  // a recording's measured road as the road
 };
 void add_sim_command(CLI::App& app, SimArgs& args);
 int run_sim_command(const SimArgs& args);

@@ -26,6 +26,10 @@ void add_sim_command(CLI::App& app, SimArgs& a) {
     s->add_option("--set", a.sets, "Override one value: KEY=VALUE (dotted path, e.g. gains.lambda=12)");
     s->add_flag("--json", a.json, "Print one JSON object instead of the table");
     s->add_option("--trace", a.trace_dir, "Write one CSV trace per controller into DIR");
+    s->add_option("--record", a.record,
+                  "Write the run as a recording (the daemon's format; one controller: --controller NAME)");
+    s->add_option("--road-from", a.road_from,
+                  "Take the road plate's measured position of a recording as the road (the run lasts as long)");
 }
 
 namespace {
@@ -44,14 +48,19 @@ constexpr Row kRows[] = {
     {"peak_rtf [-]", &control::Metrics::peak_rtf, "%12.4f"},
     {"sat_frac [-]", &control::Metrics::sat_frac, "%12.4f"},
     {"liftoff_frac [-]", &control::Metrics::liftoff_frac, "%12.4f"},
+    // ISO 2631-1's figures for shocks, weighted like rms_acc_w.
+    {"crest_factor [-]", &control::Metrics::crest_factor, "%12.3f"},
+    {"mtvv [m/s^2]", &control::Metrics::mtvv, "%12.4f"},
+    {"vdv [m/s^1.75]", &control::Metrics::vdv, "%12.4f"},
 };
-constexpr const char* kJsonKeys[] = {"peak_acc", "rms_acc",  "rms_acc_w", "peak_x1",
-                                     "peak_rsd", "peak_rtf", "sat_frac",  "liftoff_frac"};
+constexpr const char* kJsonKeys[] = {"peak_acc", "rms_acc",  "rms_acc_w",    "peak_x1",      "peak_rsd", "peak_rtf",
+                                     "sat_frac", "liftoff_frac", "crest_factor", "mtvv", "vdv"};
+static_assert(std::size(kJsonKeys) == std::size(kRows));
 
 void print_table(const config::Scenario& sc, const std::vector<SimRunResult>& rs, double wall) {
-    std::printf("scenario %s: %.1f s, control %.0f Hz, plant %.0f Hz, sensors %s, switching %s\n\n", sc.name.c_str(),
-                sc.duration, sc.control_rate_hz, sc.plant_rate_hz, sc.sensor_level.c_str(),
-                control::switching_name(sc.gains.switching));
+    std::printf("scenario %s: %.1f s, control %.0f Hz, plant %.0f Hz, sensors %s, switching %s, weighting %s\n\n",
+                sc.name.c_str(), sc.duration, sc.control_rate_hz, sc.plant_rate_hz, sc.sensor_level.c_str(),
+                control::switching_name(sc.gains.switching), control::to_string(sc.metrics_weighting));
     std::printf("%-20s", "measure");
     const SimRunResult* passive = nullptr;
     const SimRunResult* ndob = nullptr;
@@ -87,6 +96,9 @@ void print_table(const config::Scenario& sc, const std::vector<SimRunResult>& rs
 
 int run_sim_command(const SimArgs& a) {
     config::Scenario sc;
+    SimRunExtras extras;
+    RecordingWriter writer;
+    std::vector<config::Override> sets;  // as given, for a recording's header
     try {
         config::ScenarioOptions opt;
         opt.gains_file = a.gains;
@@ -95,8 +107,29 @@ int run_sim_command(const SimArgs& a) {
         if (!a.controllers.empty()) opt.sets.push_back({"control.controllers", a.controllers});
         opt.road_csv = a.road_csv;
         sc = config::load_scenario(a.scenario, opt);
+        sets = opt.sets;
         config::make_road(sc.road);  // a malformed CSV fails here, before any run
+        if (!a.road_from.empty() && !a.road_csv.empty())
+            throw config::ConfigError("--road-from and --road-csv both replace the road: give one");
+        if (!a.record.empty() && sc.controllers.size() != 1)
+            throw config::ConfigError("--record writes one controller's run: add --controller NAME (passive, smc or smc-ndob)");
+        if (!a.road_from.empty()) {
+            try {
+                extras.road = road_from_recording(a.road_from, &sc.duration);
+            } catch (const std::runtime_error& e) {
+                throw config::ConfigError("--road-from " + a.road_from + ": " + e.what());
+            }
+        }
+        if (!a.record.empty()) {
+            if (!writer.open(a.record, sim_recording_header(sc, sc.controllers[0], sets),
+                             RecordingWriter::OpenMode::Truncate))
+                throw config::ConfigError("--record: " + writer.error());
+            extras.record = &writer;
+        }
     } catch (const config::ConfigError& e) {
+        std::fprintf(stderr, "suspd sim: %s\n", e.what());
+        return kExitBadInput;
+    } catch (const std::exception& e) {
         std::fprintf(stderr, "suspd sim: %s\n", e.what());
         return kExitBadInput;
     }
@@ -104,7 +137,8 @@ int run_sim_command(const SimArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<SimRunResult> rs;
     try {
-        rs = run_all(sc, a.trace_dir);
+        rs = run_all(sc, a.trace_dir, extras);
+        if (writer.is_open() && !writer.close()) throw std::runtime_error("--record: " + writer.error());
     } catch (const drivers::DaqError& e) {
         std::fprintf(stderr, "suspd sim: %s\n", e.what());
         return kExitBadInput;
@@ -120,6 +154,7 @@ int run_sim_command(const SimArgs& a) {
         j["rate_hz"] = sc.control_rate_hz;
         j["sim_seconds"] = sc.duration;
         j["wall_seconds"] = wall;
+        j["weighting"] = control::to_string(sc.metrics_weighting);  // of rms_acc_w, crest_factor, mtvv, vdv
         nlohmann::ordered_json cs = nlohmann::ordered_json::object();
         for (const auto& r : rs) {
             nlohmann::ordered_json m;

@@ -54,7 +54,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   add_library(suspd_recording_read STATIC
     ${SUSPD_ROOT}/daemon/recording/src/recording_format.cpp ${SUSPD_ROOT}/daemon/recording/src/recording_reader.cpp
     ${SUSPD_ROOT}/daemon/recording/src/recording_info.cpp ${SUSPD_ROOT}/daemon/recording/src/record_fields.cpp
-    ${SUSPD_ROOT}/daemon/realtime/src/loop_state.cpp)
+    ${SUSPD_ROOT}/daemon/recording/src/replay_input.cpp ${SUSPD_ROOT}/daemon/realtime/src/loop_state.cpp)
   target_include_directories(suspd_recording_read PUBLIC ${SUSPD_ROOT}/daemon/recording/include
     ${SUSPD_ROOT}/daemon/realtime/include)
   find_package(ZLIB REQUIRED)

@@ -15,6 +15,7 @@
 
 #include "suspd/recording/recording.hpp"
 #include "suspd/recording/recording_info.hpp"
+#include "suspd/recording/replay_input.hpp"
 
 namespace {
 
@@ -73,8 +74,21 @@ void read_all(std::size_t size) {
         using namespace suspd::daemon;
         RecordingReader r;
         if (r.open(scratch())) {
+            // What replay reads of the header: a bad one is a runtime_error naming the key.
+            try {
+                const RecordedSetup setup = parse_recorded_setup(r.header_json());
+                (void)replay_daq_config(setup);
+            } catch (const std::runtime_error&) {
+            }
             std::uint64_t ticks = 0, events = 0;
-            const ReadStatus& s = r.for_each([&](const TickRecord&) { ++ticks; }, [&](const EventRecord&) { ++events; });
+            TickRecord prev{};
+            const ReadStatus& s = r.for_each(
+                [&](const TickRecord& t) {
+                    (void)replay_frame(t, ticks > 0 ? &prev : nullptr);
+                    prev = t;
+                    ++ticks;
+                },
+                [&](const EventRecord&) { ++events; });
             if (!s.finished || s.ticks != ticks || s.events != events || s.tail_offset > size) {
                 std::fprintf(stderr, "FINDING: reader status inconsistent\n");
                 std::abort();

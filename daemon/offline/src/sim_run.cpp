@@ -54,17 +54,20 @@ void write_trace_row(std::ostream& os, const sim::Plant& p, const TickRecord& r,
 
 }  // namespace
 
-SimRunResult run_scenario(const config::Scenario& sc, control::ControllerKind kind, std::ostream* trace) {
+SimRunResult run_scenario(const config::Scenario& sc, control::ControllerKind kind, std::ostream* trace,
+                          const SimRunExtras& extras) {
     SimRunResult res;
     res.kind = kind;
     const double Ts = 1.0 / sc.control_rate_hz;
-    drivers::SimDaq daq(config::sim_daq_config(sc, sc.control_rate_hz), config::make_road(sc.road));
+    std::shared_ptr<const sim::Road> road = extras.road;
+    if (!road) road = config::make_road(sc.road);
+    drivers::SimDaq daq(config::sim_daq_config(sc, sc.control_rate_hz), road);
     const drivers::ChannelMap map = config::sim_channel_map(sc);
     daq.open(map);
     Pipeline pipe(daq, map, pipeline_spec(sc, kind));
     Tick& tick = pipe.tick();
 
-    TruthSink sink{control::MetricsAccumulator(sc.plant_rate_hz, sc.plant.xR)};
+    TruthSink sink{control::MetricsAccumulator(sc.plant_rate_hz, sc.plant.xR, sc.metrics_weighting)};
     daq.set_truth_observer(&TruthSink::observe, &sink);
 
     const long n = std::lround(sc.duration * sc.control_rate_hz);
@@ -85,13 +88,15 @@ SimRunResult run_scenario(const config::Scenario& sc, control::ControllerKind ki
             res.fault_time = t;
         }
         if (trace != nullptr) write_trace_row(*trace, daq.plant(), r, t);
+        if (extras.record != nullptr) extras.record->append(r);
         ++res.ticks;
     }
     res.metrics = sink.metrics.result();
     return res;
 }
 
-std::vector<SimRunResult> run_all(const config::Scenario& sc, const std::string& trace_dir) {
+std::vector<SimRunResult> run_all(const config::Scenario& sc, const std::string& trace_dir,
+                                  const SimRunExtras& extras) {
     const std::size_t n = sc.controllers.size();
     std::vector<SimRunResult> out(n);
     std::vector<std::ofstream> traces(n);
@@ -108,7 +113,7 @@ std::vector<SimRunResult> run_all(const config::Scenario& sc, const std::string&
     std::vector<std::exception_ptr> errors(n);
     auto job = [&](std::size_t i) {
         try {
-            out[i] = run_scenario(sc, sc.controllers[i], trace_dir.empty() ? nullptr : &traces[i]);
+            out[i] = run_scenario(sc, sc.controllers[i], trace_dir.empty() ? nullptr : &traces[i], extras);
         } catch (...) {
             errors[i] = std::current_exception();
         }

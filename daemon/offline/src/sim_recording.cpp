@@ -1,0 +1,83 @@
+// `suspd sim --record` (a simulated run as a recording) and `--road-from` (a recording's
+// road as the simulated bench's road).
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include "suspd/config/sim_bench.hpp"
+#include "suspd/offline/sim_run.hpp"
+#include "suspd/recording/build_info.hpp"
+#include "suspd/recording/header_json.hpp"
+#include "suspd/recording/record_fields.hpp"
+
+namespace suspd::daemon {
+
+namespace {
+
+void flatten_gains(const nlohmann::json& j, const std::string& prefix, nlohmann::json& out) {
+    for (const auto& [k, v] : j.items()) {
+        const std::string key = prefix + "." + k;
+        if (v.is_object())
+            flatten_gains(v, key, out);
+        else
+            out.push_back(key + "=" + (v.is_string() ? v.get<std::string>() : v.dump()));
+    }
+}
+
+}  // namespace
+
+std::string sim_recording_header(const config::Scenario& sc, control::ControllerKind kind,
+                                 const std::vector<config::Override>& sets) {
+    std::ifstream in(sc.file, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) throw std::runtime_error(sc.file + ": cannot read the scenario for the header");
+    nlohmann::json s = nlohmann::json::array();
+    for (const auto& o : sets) s.push_back(o.key + "=" + o.value);
+    // The gains in force last, exactly (a --gains file is not in the scenario's text).
+    const nlohmann::json gains = gains_json(sc.gains);
+    flatten_gains(gains, "gains", s);
+    // The simulated card's calibration as the loop saw it (the ADC's nominal inverse).
+    drivers::SimDaq probe(config::sim_daq_config(sc, sc.control_rate_hz), config::make_road(config::RoadSpec{}));
+    probe.open(config::sim_channel_map(sc));
+    nlohmann::json h = {{"format", "suspd-recording"},
+                        {"origin", "sim"},
+                        {"suspd_version", build_version()},
+                        {"build", build_json()},
+                        {"start_time", iso_utc_now()},
+                        {"backend", "sim"},
+                        {"rate_hz", sc.control_rate_hz},
+                        {"controller", control::to_string(kind)},
+                        {"scenario", {{"name", sc.name}, {"file", sc.file}, {"text", text}, {"sets", s}}},
+                        {"gains", gains},
+                        {"daq", ai_slots_json(probe.ai_slots())}};
+    h.update(record_layout_json());
+    return h.dump();
+}
+
+std::shared_ptr<const sim::Road> road_from_recording(const std::string& path, double* duration_s) {
+    RecordingReader rd;
+    if (!rd.open(path)) throw std::runtime_error(rd.error());
+    std::vector<double> t, zr;
+    std::int64_t t0 = 0;
+    double lo = 0.0, hi = 0.0;
+    rd.for_each(
+        [&](const TickRecord& r) {
+            if (t.empty()) t0 = r.t_ns;
+            const double ts = static_cast<double>(r.t_ns - t0) * 1e-9;
+            if (!t.empty() && !(ts > t.back())) return;  // a repeated or stepped-back time: skip the tick
+            if (!std::isfinite(r.x_road)) return;
+            t.push_back(ts);
+            zr.push_back(r.x_road);
+            lo = std::min(lo, r.x_road);
+            hi = std::max(hi, r.x_road);
+        },
+        {});
+    if (t.size() < 2) throw std::runtime_error("fewer than two ticks with a road position");
+    if (hi - lo == 0.0)
+        throw std::runtime_error("the road position never moves (x_road is constant): no road channel in its channel map?");
+    if (duration_s != nullptr) *duration_s = t.back();
+    return std::shared_ptr<const sim::Road>(sim::make_sampled_road(std::move(t), std::move(zr)));
+}
+
+}  // namespace suspd::daemon
