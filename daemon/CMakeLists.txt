@@ -21,7 +21,7 @@ suspd_room(recording DEPS suspd_realtime nlohmann_json::nlohmann_json Threads::T
 suspd_room(protocol DEPS nlohmann_json::nlohmann_json)
 suspd_room(service DEPS suspd_realtime suspd_recording suspd_protocol suspd_config suspd_drivers
   spdlog::spdlog Threads::Threads)
-suspd_room(offline DEPS suspd_realtime suspd_recording suspd_config suspd_sim)
+suspd_room(offline DEPS suspd_realtime suspd_recording suspd_config suspd_sim yaml-cpp)
 
 add_executable(suspd commands/main.cpp commands/run_command.cpp commands/sim_command.cpp
   commands/safe_output_command.cpp commands/recording_command.cpp commands/replay_command.cpp

@@ -6,34 +6,12 @@
     sim/plot_traces.py DIR [-o FIGURE.png] [--scenario NAME]
 """
 import argparse
-import csv
 import pathlib
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-PANELS = [
-    ("acc", "(a) sprung mass acceleration [m/s²]"),
-    ("x1", "(b) sprung mass deflection x1 [m]"),
-    ("rsd", "(c) relative suspension deflection [-]"),
-    ("rtf", "(d) relative tire force [-]"),
-    ("zr", "(e) road profile [m]"),
-    ("u", "(f) control input (valve) [V]"),
-]
-ORDER = ["passive", "smc", "smc-ndob"]
-STYLE = {"passive": ("tab:gray", "-"), "smc": ("tab:blue", "--"), "smc-ndob": ("tab:red", "-")}
-
-
-def load(path):
-    cols = {}
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            for k, v in row.items():
-                cols.setdefault(k, []).append(float(v))
-    return cols
+sys.dont_write_bytecode = True  # no __pycache__ left in the source tree
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from report_figure import ORDER, STYLE, draw, load  # noqa: E402  (the same figure as `suspd report --png`)
 
 
 def main():
@@ -59,25 +37,13 @@ def main():
         sys.exit(f"plot_traces: several scenarios in {a.dir} ({', '.join(runs)}); pick one with --scenario")
     scen, by_ctrl = next(iter(runs.items()))
 
-    fig, axes = plt.subplots(3, 2, figsize=(12, 9), sharex=True)
-    for ax, (key, title) in zip(axes.flat, PANELS):
-        for c in ORDER:
-            if c not in by_ctrl:
-                continue
-            d = load(by_ctrl[c])
+    runs = []
+    for c in ORDER:
+        if c in by_ctrl:
             colour, ls = STYLE[c]
-            ax.plot(d["t"], d[key], ls, color=colour, lw=0.9, label=c)
-            if key == "zr":
-                break  # the road is the same for every controller
-        ax.set_title(title, fontsize=10)
-        ax.grid(True, alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("time [s]")
-    axes[0][0].legend(loc="upper right", fontsize=9)
-    fig.suptitle(f"suspd sim --scenario {scen}")
-    fig.tight_layout()
+            runs.append((c, load(by_ctrl[c]), colour, ls))
     out = a.output or a.dir / f"{scen}.png"
-    fig.savefig(out, dpi=110)
+    draw(runs, out, f"suspd sim --scenario {scen}", road_once=True)
     print(out)
 
 

@@ -28,6 +28,8 @@ file(GLOB SUSPD_GAIN_FILES CONFIGURE_DEPENDS ${top}/config/gains/*.yaml)
 install(FILES ${top}/config/bench.yaml DESTINATION ${SUSPD_ETCDIR})
 install(FILES ${SUSPD_GAIN_FILES} DESTINATION ${SUSPD_ETCDIR}/gains)
 install(DIRECTORY ${top}/config/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/suspd)
+# `suspd report --png` runs it with python3 (matplotlib), from share/suspd beside the binary.
+install(FILES ${top}/sim/report_figure.py DESTINATION ${CMAKE_INSTALL_DATADIR}/suspd)
 
 install(FILES suspd.service DESTINATION ${SUSPD_UNITDIR})
 install(FILES device-timeout.conf DESTINATION ${SUSPD_UNITDIR}/dev-comedi0.device.d RENAME suspd.conf)
@@ -107,8 +109,9 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # could neither open the card nor be ordered after dev-comedi0.device.
 # procps: the unit's ExecReload=/bin/kill (SIGHUP reloads the gains); not in a minimal system.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd, udev, procps")
-# For /usr/lib/suspd/bench/latency.sh only: cyclictest and the summary's python3.
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "rt-tests, python3")
+# For /usr/lib/suspd/bench/latency.sh: cyclictest and the summary's python3; for
+# `suspd report --png`: matplotlib (the figure's script).
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "rt-tests, python3, python3-matplotlib")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${CMAKE_CURRENT_SOURCE_DIR}/debian/postinst
   ${CMAKE_CURRENT_SOURCE_DIR}/debian/prerm

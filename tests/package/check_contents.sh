@@ -21,6 +21,7 @@ root=$tmp/root
   echo "-rw-r--r-- ./etc/suspd/bench.yaml"
   for f in "$src"/config/gains/*.yaml; do echo "-rw-r--r-- ./etc/suspd/gains/${f##*/}"; done
   for f in "$src"/config/scenarios/*; do echo "-rw-r--r-- ./usr/share/suspd/scenarios/${f##*/}"; done
+  echo "-rw-r--r-- ./usr/share/suspd/report_figure.py"
   echo "-rw-r--r-- ./lib/systemd/system/suspd.service"
   echo "-rw-r--r-- ./lib/systemd/system/dev-comedi0.device.d/suspd.conf"
   echo "-rw-r--r-- ./lib/udev/rules.d/90-suspd-comedi.rules"
@@ -58,6 +59,7 @@ same config/bench.yaml etc/suspd/bench.yaml
 same config/bench.yaml usr/lib/suspd/config/bench.yaml
 same config/sim.yaml usr/lib/suspd/config/sim.yaml
 same bench/latency.sh usr/lib/suspd/bench/latency.sh
+same sim/report_figure.py usr/share/suspd/report_figure.py
 same README.md usr/share/doc/suspd/README.md
 same systemd/debian/copyright usr/share/doc/suspd/copyright
 [ -x "$root/usr/lib/suspd/build/daemon/suspd" ] || fail "usr/lib/suspd/build/daemon/suspd does not resolve to the binary"
