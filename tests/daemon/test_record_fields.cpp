@@ -62,10 +62,14 @@ TEST_CASE("the header's tick fields decode a TickRecord's bytes to its members",
     REQUIRE(record_layout_json()["event_record"]["kinds"].size() == 6);
 }
 
-TEST_CASE("the CSV columns are the header's field names", "[recording][fields]") {
+TEST_CASE("the CSV columns are t[s], then the header's field names with their units", "[recording][fields]") {
     const auto& cols = csv_columns();
-    REQUIRE(cols.size() == tick_fields().size());
-    for (std::size_t i = 0; i < cols.size(); ++i) REQUIRE(cols[i] == tick_fields()[i].name);
+    REQUIRE(cols.size() == tick_fields().size() + 1);
+    REQUIRE(cols[0] == "t[s]");
+    for (std::size_t i = 0; i < tick_fields().size(); ++i) {
+        const RecordField& f = tick_fields()[i];
+        REQUIRE(cols[i + 1] == (f.unit == "-" ? std::string(f.name) : std::string(f.name) + "[" + std::string(f.unit) + "]"));
+    }
 }
 
 TEST_CASE("the recording header carries version, build, start time, layout and calibration", "[recording][fields]") {

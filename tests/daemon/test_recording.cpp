@@ -348,12 +348,14 @@ TEST_CASE("export_csv writes named columns and one exact row per tick", "[record
     std::ostringstream out, ev;
     REQUIRE(export_csv(r, out, &ev) == 1);
     REQUIRE(r.status().tail == TailState::Clean);
-    REQUIRE(csv_columns().size() == 30);
+    REQUIRE(csv_columns().size() == 31);
     const std::string header =
-        "tick,t_ns,counter0,counter1,ai0,ai1,ai2,ai3,x_chassis,x_wheel,x_road,acc,x1,x2,x3,x4,d1hat,d2hat,S,"
-        "u_cmd,u_out,latency_us,compute_us,state,controller,fault,daq_status,overruns,saturated,missed\n";
-    // state Armed = 1, fault Overruns = 7 (their enum values).
-    const std::string row = "7,7000000,0,0,0,0,512,0,0.1,0,0,0,0,0,0,0,0,0,0,0,-2.5,12.25,0,1,0,7,0,3,0,0\n";
+        "t[s],tick,t_ns[ns],counter0[count],counter1[count],ai0[code],ai1[code],ai2[code],ai3[code],x_chassis[m],"
+        "x_wheel[m],x_road[m],acc[m/s^2],x1[m],x2[m/s],x3[m],x4[m/s],d1hat[m/s],d2hat[m/s^2],S[m/s],u_cmd[V],u_out[V],"
+        "latency_us[us],compute_us[us],state[enum],controller[enum],fault[enum],daq_status[enum],overruns[count],"
+        "saturated[flag],missed[count]\n";
+    // t[s] counts from the first tick; state Armed = 1, fault Overruns = 7 (their enum values).
+    const std::string row = "0,7,7000000,0,0,0,0,512,0,0.1,0,0,0,0,0,0,0,0,0,0,0,-2.5,12.25,0,1,0,7,0,3,0,0\n";
     REQUIRE(out.str() == header + row);
-    REQUIRE(ev.str() == "tick,kind,text\n7,note,\"say \"\"hi\"\"\"\n");
+    REQUIRE(ev.str() == "tick,t[s],kind,text\n7,0,note,\"say \"\"hi\"\"\"\n");
 }

@@ -261,13 +261,48 @@ private:
     ReadStatus status_;
 };
 
-// ---- CSV export (`suspd export`): one row per tick of the remaining blocks after a row
-// of column names; numbers in shortest round-trip form, enums as their integer values.
-// With events_out, the events go there as `tick,kind,text` rows (text quoted).
-// Returns the tick rows written; reader.status() tells whether the tail was torn.
-std::uint64_t export_csv(RecordingReader& reader, std::ostream& out,
-                         std::ostream* events_out = nullptr);
-// The tick column names export_csv writes, in order.
+// ---- Export (`suspd export`; docs/recording.md, "Exports"). The MAT file is
+// suspd/recording/mat_export.hpp; what both share is here.
+
+// A tick column's name with its unit: `name[unit]` (x_chassis[m], ai0[code], state[enum]),
+// or the bare name for a field without unit ("-": tick).
+std::string csv_column_name(std::string_view name, std::string_view unit);
+// The tick columns export_csv writes, in order: "t[s]" (seconds from the first tick
+// read), then one per field of the field table (record_fields.hpp), in its order.
 const std::vector<std::string_view>& csv_columns();
+
+// Seconds from t0_ns to t_ns, (t_ns - t0_ns) / 1e9 correctly rounded (no overflow for
+// any pair of int64).
+double seconds_since(std::int64_t t_ns, std::int64_t t0_ns) noexcept;
+// The header JSON's rate_hz, or 0 when it has none (or the JSON does not parse).
+double header_rate_hz(std::string_view header_json) noexcept;
+
+// An event as exported: its tick's time in seconds from the first tick read. That is the
+// tick record with the event's tick number when the file holds it; else the nearest
+// recorded tick's time plus the tick difference at the header's rate_hz; NaN when there
+// are no ticks or no rate.
+struct ExportedEvent {
+    std::uint64_t tick = 0;
+    double t = 0.0;
+    EventKind kind = EventKind::Note;
+    std::string text;  // the record's bytes up to its NUL (not always valid UTF-8)
+};
+// The events with their times, in file order; ticks and t_ns are the tick records' columns
+// in file order (n of each), t_ns[0] being the time origin.
+std::vector<ExportedEvent> timed_events(const std::vector<EventRecord>& events, const std::uint64_t* ticks,
+                                        const std::int64_t* t_ns, std::size_t n, double rate_hz);
+// The kind's name (to_string), or its code in decimal for a kind this build does not know.
+std::string event_kind_name(EventKind k);
+// The events CSV: a `tick,t[s],kind,text` row of names, then one row per event; t empty
+// when NaN; text always quoted, quotes doubled (RFC 4180).
+void write_events_csv(std::ostream& out, const std::vector<ExportedEvent>& events);
+
+// The ticks CSV: a row of column names (csv_columns()), then one row per tick of the
+// remaining blocks, numbers in shortest round-trip form (std::to_chars: a float32 field as
+// a float, so 0.1f is "0.1"), enums and flags as their integer codes, inf/-inf/nan as
+// to_chars writes them (NaN payloads are not kept). With events_out, the events go there
+// (write_events_csv) once all ticks are read. Returns the tick rows written;
+// reader.status() tells whether the file was damaged. Stream errors are the caller's to check.
+std::uint64_t export_csv(RecordingReader& reader, std::ostream& out, std::ostream* events_out = nullptr);
 
 }  // namespace suspd::daemon
