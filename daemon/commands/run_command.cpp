@@ -2,6 +2,8 @@
 // the Daemon (service/daemon.hpp), which runs the start-up sequence and its reverse.
 #include <spdlog/spdlog.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <CLI/CLI.hpp>
 #include <memory>
 
@@ -35,6 +37,24 @@ void add_run_command(CLI::App& app, RunArgs& a) {
 
 namespace {
 
+// The config a recording of this run carries: the replayed recording's channels and rate in
+// place of the file's, so that a recording of a live replay replays in turn.
+std::string with_recorded_wiring(const std::string& text, const std::string& recorded, double rate_hz) {
+    try {
+        YAML::Node root = YAML::Load(text);
+        if (!recorded.empty()) {
+            const YAML::Node rec = YAML::Load(recorded);
+            if (rec["channels"]) root["channels"] = rec["channels"];
+        }
+        root["loop"]["rate"] = rate_hz;
+        YAML::Emitter out;
+        out << root;
+        return std::string(out.c_str()) + "\n";
+    } catch (const YAML::Exception&) {
+        return text;  // both texts were emitted by the loader; this does not happen
+    }
+}
+
 // --backend replay: the recording decides what its raw inputs mean (channel map, zeroing,
 // rate); the config keeps the rest (socket, recording directory, supervisor, gains).
 bool prepare_replay(config::DaemonConfig& cfg, DaemonOptions& d) {
@@ -51,6 +71,9 @@ bool prepare_replay(config::DaemonConfig& cfg, DaemonOptions& d) {
         RecordingReader rd;
         if (!rd.open(d.replay_from)) throw std::runtime_error(rd.error());
         const RecordedSetup setup = parse_recorded_setup(rd.header_json());
+        if (!(setup.rate_hz >= 10.0 && setup.rate_hz <= 20000.0))
+            throw std::runtime_error("recorded at " + std::to_string(setup.rate_hz) +
+                                     " Hz, outside the daemon's loop.rate range [10, 20000]");
         const ReplayPlan plan = plan_replay(setup, {});
         cfg.channels.chassis = plan.map.chassis;
         cfg.channels.wheel = plan.map.wheel;
@@ -61,8 +84,10 @@ bool prepare_replay(config::DaemonConfig& cfg, DaemonOptions& d) {
         if (cfg.loop.rate_hz != setup.rate_hz)
             spdlog::warn("loop.rate {} Hz replaced by the recording's {} Hz", cfg.loop.rate_hz, setup.rate_hz);
         cfg.loop.rate_hz = setup.rate_hz;
+        cfg.text = with_recorded_wiring(cfg.text, setup.config_text, setup.rate_hz);
+        const RecordingInfo info = summarize_recording(d.replay_from);
+        if (info.ticks == 0) throw std::runtime_error("the recording holds no ticks");
         if (d.duration_s == 0.0) {
-            const RecordingInfo info = summarize_recording(d.replay_from);
             d.duration_s = static_cast<double>(info.ticks) / setup.rate_hz;
             spdlog::info("replay of {}: {} ticks, {:.3f} s", d.replay_from, info.ticks, d.duration_s);
         }

@@ -203,3 +203,50 @@ TEST_CASE("replay: --record writes a recording that replays identically in turn"
     CHECK(again.identical);
     CHECK(again.gain_changes_replayed == 1);
 }
+
+TEST_CASE("replay: the controller in force is the first tick's, whatever the header names (--arm)") {
+    test::TempFile f("replay-arm");
+    test::RecordingRig rig;
+    rig.pipe->select(control::ControllerKind::Smc);  // as --arm smc does, beside loop.controller smc-ndob
+    rig.run(f.path, 1500);
+    const std::string other = rewrite_header(f.path, [](nlohmann::json& h) { h["controller"] = "passive"; });
+    const daemon::ReplayResult r = daemon::replay_recording(other, {});
+    CHECK(r.identical);
+    std::remove(other.c_str());
+}
+
+TEST_CASE("replay: a gain change cut at the event's length applies only its complete pairs, and says so") {
+    test::TempFile f("replay-cut");
+    test::RecordingRig rig;
+    rig.run(f.path, 1500, [](std::uint64_t k, test::RecordingRig& r) {
+        if (k != 800) return;
+        const control::Gains g = config::apply_gain_overrides(r.pipe->gains(), {{"lambda", "12.5"}});
+        r.pipe->set_gains(g);
+        // As if the text had been cut at 120 characters inside the second value.
+        r.writer.append(daemon::make_event(k, daemon::EventKind::GainChange, "lambda=12.5 eta=1"));
+    });
+    const daemon::ReplayResult r = daemon::replay_recording(f.path, {});
+    CHECK(r.identical);  // eta=1 (cut from something longer) was not applied
+    bool warned = false;
+    for (const auto& w : r.warnings) warned = warned || w.find("cut") != std::string::npos;
+    CHECK(warned);
+}
+
+TEST_CASE("replay: --record refuses to overwrite the recording it replays; a header nested too deep is no recording") {
+    test::TempFile f("replay-self");
+    test::RecordingRig rig;
+    rig.run(f.path, 200);
+    daemon::ReplayOptions o;
+    o.record = f.path;
+    CHECK_THROWS_WITH(daemon::replay_recording(f.path, o), Catch::Contains("is the recording being replayed"));
+    CHECK(daemon::replay_recording(f.path, {}).ticks == 200);  // untouched
+
+    test::TempFile deep("replay-deep");
+    daemon::RecordingWriter w;
+    REQUIRE(w.open(deep.path, std::string(100000, '[') + std::string(100000, ']')));
+    REQUIRE(w.close());
+    daemon::RecordingReader rd;
+    CHECK_FALSE(rd.open(deep.path));
+    CHECK_THAT(rd.error(), Catch::Contains("nested deeper"));
+    CHECK(daemon::json_depth(R"({"a": "[[[[", "b": [[1], {"c": "\"]"}]})") == 3);
+}

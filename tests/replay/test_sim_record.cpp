@@ -2,6 +2,8 @@
 // bit-identically, and its measured road drives the simulated bench to the same metrics.
 #include <catch2/catch.hpp>
 
+#include <fstream>
+
 #include "../daemon/temp_file.hpp"
 #include "suspd/offline/replay.hpp"
 #include "suspd/offline/sim_run.hpp"
@@ -84,4 +86,23 @@ TEST_CASE("sim --road-from: a recording without a moving road, or no recording, 
     }
     CHECK_THROWS_WITH(daemon::road_from_recording(f.path, nullptr), Catch::Contains("never moves"));
     CHECK_THROWS(daemon::road_from_recording("/nonexistent.rec", nullptr));
+}
+
+TEST_CASE("sim --record: --gains on replay replaces the recorded gains (and then the outputs differ)") {
+    test::TempFile f("sim-gains");
+    test::TempFile g("sim-gains-yaml");
+    record(f.path, "paper-sin", {{"gains.lambda", "12.25"}});
+    {
+        std::ofstream out(g.path);
+        out << "lambda: 12.25\n";
+    }
+    daemon::ReplayOptions same;
+    same.gains_file = g.path;
+    // The scenario's other gains are those of the file's defaults, lambda as recorded.
+    const daemon::ReplayResult a = daemon::replay_recording(f.path, same);
+    std::ofstream(g.path) << "lambda: 20\n";
+    const daemon::ReplayResult b = daemon::replay_recording(f.path, same);
+    CHECK_FALSE(b.identical);
+    CHECK(b.first_diff_tick.has_value());
+    (void)a;
 }

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include "suspd/recording/build_info.hpp"
 #include "suspd/recording/header_json.hpp"
 #include "suspd/recording/record_fields.hpp"
@@ -29,7 +31,10 @@ GainEvent parse_gain_event(const EventRecord& e) {
     GainEvent g{e.tick, {}, false, std::string(event_text(e))};
     const std::size_t arrow = g.text.find(" <- ");
     g.complete = arrow != std::string::npos;
-    std::istringstream in(g.text.substr(0, arrow));
+    std::string changes = g.text.substr(0, arrow);
+    // Cut short: the last pair may be cut inside its value ("lambda=1" of "lambda=15").
+    if (!g.complete) changes = changes.substr(0, changes.rfind(' ') == std::string::npos ? 0 : changes.rfind(' '));
+    std::istringstream in(changes);
     std::string word;
     while (in >> word) {
         const std::size_t eq = word.find('=');
@@ -43,7 +48,8 @@ GainEvent parse_gain_event(const EventRecord& e) {
 }
 
 // Events first: a gain change can land in the file after the ticks it applies to.
-void read_events(const std::string& path, std::vector<GainEvent>& gains, std::vector<std::uint64_t>& arms) {
+void read_events(const std::string& path, std::vector<GainEvent>& gains, std::vector<std::uint64_t>& arms,
+                 std::vector<EventRecord>& states) {
     RecordingReader rd;
     if (!rd.open(path)) return;
     RecordingBlock b;
@@ -52,6 +58,7 @@ void read_events(const std::string& path, std::vector<GainEvent>& gains, std::ve
         for (const EventRecord& e : b.events) {
             if (e.kind == EventKind::GainChange) gains.push_back(parse_gain_event(e));
             if (e.kind == EventKind::StateChange && event_text(e).rfind("arm ", 0) == 0) arms.push_back(e.tick);
+            if (e.kind == EventKind::StateChange) states.push_back(e);
         }
     }
     std::stable_sort(gains.begin(), gains.end(), [](const GainEvent& x, const GainEvent& y) { return x.tick < y.tick; });
@@ -133,7 +140,8 @@ ReplayResult replay_recording(const std::string& path, const ReplayOptions& opt)
 
     std::vector<GainEvent> gain_events;
     std::vector<std::uint64_t> arm_ticks;
-    read_events(path, gain_events, arm_ticks);
+    std::vector<EventRecord> state_events;
+    read_events(path, gain_events, arm_ticks, state_events);
 
     auto frames = std::make_unique<HandedFrame>();
     HandedFrame* hand = frames.get();
@@ -145,6 +153,10 @@ ReplayResult replay_recording(const std::string& path, const ReplayOptions& opt)
 
     RecordingWriter out;
     if (!opt.record.empty()) {
+        struct stat a{}, b{};
+        if (::stat(opt.record.c_str(), &a) == 0 && ::stat(path.c_str(), &b) == 0 && a.st_dev == b.st_dev &&
+            a.st_ino == b.st_ino)
+            throw config::ConfigError("--record " + opt.record + " is the recording being replayed");
         nlohmann::json h = nlohmann::json::parse(rd.header_json(), nullptr, false);
         if (!h.is_object()) h = nlohmann::json::object();
         h["backend"] = "replay";
@@ -198,8 +210,14 @@ ReplayResult replay_recording(const std::string& path, const ReplayOptions& opt)
             }
             bool arm_event = false;
             while (next_arm < arm_ticks.size() && arm_ticks[next_arm] <= r.tick) arm_event = arm_ticks[next_arm++] == r.tick;
-            if (have_prev) apply_commands(pipe, plan, prev, r, arm_event);
-            else if (r.state == LoopState::Armed) pipe.tick().arm(nullptr);
+            if (have_prev) {
+                apply_commands(pipe, plan, prev, r, arm_event);
+            } else {
+                // The controller in force at the first tick (`--arm` is not in the header's).
+                if (!plan.controller_forced && r.controller <= 2)
+                    pipe.select(static_cast<control::ControllerKind>(r.controller));
+                if (r.state == LoopState::Armed) pipe.tick().arm(nullptr);
+            }
 
             hand->set(replay_frame(r, have_prev ? &prev : nullptr));
             const TickRecord& o = pipe.tick().run(r.tick, r.t_ns, r.overruns, r.missed);
@@ -248,6 +266,7 @@ ReplayResult replay_recording(const std::string& path, const ReplayOptions& opt)
     if (out.is_open()) {
         for (const GainEvent& g : gain_events)
             if (!plan.gains_overridden) out.append(make_event(g.tick, EventKind::GainChange, g.text));
+        for (const EventRecord& e : state_events) out.append(e);  // arms hidden by a same-tick fault
         out.append(make_event(prev.tick, EventKind::Note, "replay of " + path));
         if (!out.close(true)) throw std::runtime_error("--record: " + out.error());
     }

@@ -29,6 +29,7 @@ public:
             const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
             if (n <= 0) {
                 ::close(fd);
+                ::unlink(path_.c_str());  // no destructor runs for a throwing constructor
                 throw std::runtime_error("cannot write the recorded config to a temporary file");
             }
             off += static_cast<std::size_t>(n);
@@ -105,9 +106,15 @@ ReplayPlan plan_replay(const RecordedSetup& setup, const ReplayOptions& opt) {
         if (!sc.contains("text") || !sc["text"].is_string())
             throw std::runtime_error("header: scenario.text is missing; cannot rebuild the simulated run");
         config::ScenarioOptions so;
+        // The recorded overrides; the gains among them only when no --gains replaces them
+        // (a scenario's sets apply after its gains file).
         if (sc.contains("sets") && sc["sets"].is_array())
             for (const auto& s : sc["sets"])
-                if (s.is_string()) so.sets.push_back(config::parse_override(s.get<std::string>()));
+                if (s.is_string()) {
+                    config::Override o = config::parse_override(s.get<std::string>());
+                    if (opt.gains_file.empty() || o.key.rfind("gains.", 0) != 0) so.sets.push_back(std::move(o));
+                }
+        if (opt.gains_file.empty() && setup.gains.is_object()) flatten(setup.gains, "gains", so.sets);
         if (!opt.config_file.empty())
             throw config::ConfigError("--config: this recording comes from `suspd sim` (a scenario), not a daemon config; "
                                       "use --set or --gains");
@@ -141,7 +148,17 @@ ReplayPlan plan_replay(const RecordedSetup& setup, const ReplayOptions& opt) {
         try {
             cfg = config::load_daemon_config(tmp.path(), sets);
         } catch (const config::ConfigError& e) {
-            throw config::ConfigError(tmp.reword(e.what(), "(the recording's config)"));
+            // A sim-backend config names a scenario this machine may not have; replay does
+            // not need it (the inputs are recorded), so judge the rest without it.
+            std::vector<config::Override> card = sets;
+            card.insert(card.begin(), {"daq.backend", "comedi"});
+            try {
+                cfg = config::load_daemon_config(tmp.path(), card);
+                p.notes.push_back("the recorded config's simulated bench does not load here (" +
+                                  tmp.reword(e.what(), "(the recording's config)") + "); replayed without it");
+            } catch (const config::ConfigError&) {
+                throw config::ConfigError(tmp.reword(e.what(), "(the recording's config)"));
+            }
         }
     }
     if (!opt.gains_file.empty()) cfg.gains = config::load_gains_file(opt.gains_file, gain_sets(opt.sets));

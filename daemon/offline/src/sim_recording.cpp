@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "suspd/config/sim_bench.hpp"
+#include "suspd/offline/replay.hpp"
 #include "suspd/offline/sim_run.hpp"
 #include "suspd/recording/build_info.hpp"
 #include "suspd/recording/header_json.hpp"
@@ -58,15 +59,26 @@ std::string sim_recording_header(const config::Scenario& sc, control::Controller
 std::shared_ptr<const sim::Road> road_from_recording(const std::string& path, double* duration_s) {
     RecordingReader rd;
     if (!rd.open(path)) throw std::runtime_error(rd.error());
+    // A daemon's ticks before zeroing ends hold positions not yet zeroed: skip them.
+    std::uint64_t skip = 0;
+    try {
+        const RecordedSetup setup = parse_recorded_setup(rd.header_json());
+        if (setup.origin == "run") skip = static_cast<std::uint64_t>(std::max(0, plan_replay(setup, {}).map.zero_samples));
+    } catch (const std::exception&) {  // no usable config: take every tick
+    }
     std::vector<double> t, zr;
     std::int64_t t0 = 0;
     double lo = 0.0, hi = 0.0;
+    std::uint64_t seen = 0;
     rd.for_each(
         [&](const TickRecord& r) {
+            if (seen++ < skip) return;
             if (t.empty()) t0 = r.t_ns;
-            const double ts = static_cast<double>(r.t_ns - t0) * 1e-9;
+            // In double before subtracting: hostile times must not overflow int64.
+            const double ts = (static_cast<double>(r.t_ns) - static_cast<double>(t0)) * 1e-9;
             if (!t.empty() && !(ts > t.back())) return;  // a repeated or stepped-back time: skip the tick
             if (!std::isfinite(r.x_road)) return;
+            if (t.empty()) lo = hi = r.x_road;
             t.push_back(ts);
             zr.push_back(r.x_road);
             lo = std::min(lo, r.x_road);

@@ -37,6 +37,23 @@ std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc) noexcept
     return static_cast<std::uint32_t>(c);
 }
 
+int json_depth(std::string_view json) noexcept {
+    int depth = 0, deepest = 0;
+    bool in_string = false, escaped = false;
+    for (const char c : json) {
+        if (in_string) {
+            if (escaped) escaped = false;
+            else if (c == '\\') escaped = true;
+            else if (c == '"') in_string = false;
+            continue;
+        }
+        if (c == '"') in_string = true;
+        else if (c == '[' || c == '{') deepest = std::max(deepest, ++depth);
+        else if ((c == ']' || c == '}') && depth > 0) --depth;
+    }
+    return deepest;
+}
+
 const char* to_string(EventKind k) noexcept {
     switch (k) {
         case EventKind::Note: return "note";

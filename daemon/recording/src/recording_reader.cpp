@@ -131,6 +131,13 @@ bool RecordingReader::open_header() {
         return false;
     }
     header_json_.assign(reinterpret_cast<const char*>(rest.data()), json_len);
+    // Every reader copies and walks the parsed header, recursively: a header nested deeper
+    // than any this project writes (a handful of levels) is refused here, not a stack overflow later.
+    if (json_depth(header_json_) > kMaxHeaderJsonDepth) {
+        header_json_.clear();
+        error_ = path_ + ": corrupt header (JSON nested deeper than " + std::to_string(kMaxHeaderJsonDepth) + " levels)";
+        return false;
+    }
     offset_ = sizeof h + std::uint64_t{json_len} + 4;
     return true;
 }

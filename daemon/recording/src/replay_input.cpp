@@ -51,9 +51,10 @@ drivers::AiSlots parse_slots(const json& daq) {
         const json* order = find(*tv, "order");
         const json* origin = find(*tv, "origin");
         const json* c = find(*tv, "coefficients");
-        if (order == nullptr || !order->is_number_integer() || order->get<int>() < 0 || order->get<int>() > 3)
+        if (order == nullptr || !order->is_number_integer() || order->get<std::int64_t>() < 0 || order->get<std::int64_t>() > 3)
             throw std::runtime_error(where + ".to_volts.order is not 0..3");
-        if (origin == nullptr || !origin->is_number()) throw std::runtime_error(where + ".to_volts.origin is not a number");
+        if (origin == nullptr || !origin->is_number() || !std::isfinite(origin->get<double>()))
+            throw std::runtime_error(where + ".to_volts.origin is not a finite number");
         drivers::Poly& p = slots.to_volts[i];
         p.order = order->get<int>();
         p.origin = origin->get<double>();
@@ -81,8 +82,9 @@ RecordedSetup parse_recorded_setup(const std::string& header_json) {
     s.origin = string_or_empty(h, "origin");
     if (s.origin.empty()) s.origin = find(h, "scenario") != nullptr ? "sim" : "run";
     const json* rate = find(h, "rate_hz");
-    if (rate == nullptr || !rate->is_number() || !(rate->get<double>() > 0.0) || !std::isfinite(rate->get<double>()))
-        throw std::runtime_error("header: rate_hz is missing or not a positive number");
+    // Up to the simulated bench's fastest control rate; the daemon's own range is narrower.
+    if (rate == nullptr || !rate->is_number() || !(rate->get<double>() >= 1.0 && rate->get<double>() <= 1.0e5))
+        throw std::runtime_error("header: rate_hz is missing or not a number of Hz in [1, 100000]");
     s.rate_hz = rate->get<double>();
     if (const json* daq = find(h, "daq"); daq != nullptr && daq->is_object()) {
         s.slots = parse_slots(*daq);

@@ -58,8 +58,10 @@ std::unique_ptr<drivers::Daq> open_daq(const config::DaemonConfig& cfg, const st
 
 // A recording of a replayed run says whose inputs it holds, so that it replays in turn.
 std::string daemon_header(const config::DaemonConfig& cfg, const std::string& backend, const drivers::AiSlots* slots,
-                          const std::string& replay_from) {
+                          const DaemonOptions& opt) {
+    const std::string& replay_from = opt.replay_from;
     nlohmann::json h = recording_header(cfg, backend, slots);
+    if (!opt.arm.empty()) h["controller"] = opt.arm;  // --arm selects it, whatever loop.controller says
     if (backend == "replay") {
         RecordingReader rd;
         if (rd.open(replay_from)) {
@@ -125,7 +127,7 @@ Daemon::Daemon(const config::DaemonConfig& cfg, const DaemonOptions& opt)
       lock_(instance_lock_path(cfg.socket.path)),
       daq_{open_daq(cfg_, backend_, opt.replay_from)},
       recorder_(recorder_options(cfg.recording)),
-      header_(daemon_header(cfg, backend_, &daq_.daq->ai_slots(), opt.replay_from)) {
+      header_(daemon_header(cfg, backend_, &daq_.daq->ai_slots(), opt)) {
     for (const auto& w : daq_.daq->warnings()) spdlog::warn("{}", w);
 
     spdlog::info("{} backend open; valve at its safe voltage {:.3f} V", backend_, daq_.daq->last_written());

@@ -80,6 +80,9 @@ inline constexpr std::size_t kBlockHeaderBytes = 16;       // magic, kind, reser
 inline constexpr std::size_t kBlockTrailerBytes = 4;       // CRC
 inline constexpr std::uint32_t kMaxBlockRecords = 1u << 16;     // sanity bound the reader enforces
 inline constexpr std::uint32_t kMaxHeaderJsonBytes = 16u << 20; // 16 MiB
+inline constexpr int kMaxHeaderJsonDepth = 64;                  // nesting the reader accepts
+// The deepest nesting of [ and { in a JSON text, outside strings (no validation otherwise).
+int json_depth(std::string_view json) noexcept;
 
 enum class BlockKind : std::uint16_t { Ticks = 1, Events = 2 };
 
