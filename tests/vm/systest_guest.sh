@@ -109,6 +109,8 @@ say "guest: $(uname -r), realtime=$(cat /sys/kernel/realtime 2>/dev/null || echo
 # ---- 1. No card yet.
 check "dpkg -i suspd.deb succeeds (no network: the root holds its dependencies)" \
     dpkg -i "$T/suspd.deb"
+# Nothing below can pass without the package: stop here rather than wait out every timeout.
+[ "$bad" -eq 0 ] || { say "the package did not install (a Depends missing from make_rootfs.sh's list?)"; finish; }
 check "the package created the system user suspd and the groups suspd and iocard" \
     sh -c 'id suspd && getent group suspd && getent group iocard >/dev/null'
 check "systemd-analyze verify suspd.service passes" systemd-analyze verify suspd.service
