@@ -8,51 +8,13 @@
 #include <unistd.h>
 
 #include "suspd/config/sim_bench.hpp"
+#include "suspd/offline/recorded_config.hpp"
 #include "suspd/offline/replay.hpp"
 #include "suspd/recording/header_json.hpp"
 
 namespace suspd::daemon {
 
 namespace {
-
-// The header's text in a private temporary file, for the loaders (which read files);
-// removed on scope exit. Messages naming it are reworded to name the recording.
-class TempText {
-public:
-    TempText(const std::string& text, const char* suffix) {
-        std::string tmpl = (std::filesystem::temp_directory_path() / "suspd-replay-XXXXXX").string() + suffix;
-        const int fd = ::mkstemps(tmpl.data(), static_cast<int>(std::char_traits<char>::length(suffix)));
-        if (fd < 0) throw std::runtime_error("cannot create a temporary file for the recorded config");
-        path_ = tmpl;
-        std::size_t off = 0;
-        while (off < text.size()) {
-            const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
-            if (n <= 0) {
-                ::close(fd);
-                ::unlink(path_.c_str());  // no destructor runs for a throwing constructor
-                throw std::runtime_error("cannot write the recorded config to a temporary file");
-            }
-            off += static_cast<std::size_t>(n);
-        }
-        ::close(fd);
-    }
-    ~TempText() {
-        std::error_code ec;
-        std::filesystem::remove(path_, ec);
-    }
-    TempText(const TempText&) = delete;
-    TempText& operator=(const TempText&) = delete;
-    const std::string& path() const { return path_; }
-    std::string reword(const std::string& msg, const std::string& as) const {
-        std::string out = msg;
-        for (std::size_t at = out.find(path_); at != std::string::npos; at = out.find(path_, at + as.size()))
-            out.replace(at, path_.size(), as);
-        return out;
-    }
-
-private:
-    std::string path_;
-};
 
 // {"lambda": 15, "adaptive": {"enabled": true}} -> gains.lambda=15, gains.adaptive.enabled=true
 void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<config::Override>& out) {
@@ -65,16 +27,6 @@ void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<con
         else if (v.is_boolean() || v.is_number())
             out.push_back({key, v.dump()});  // numbers in shortest round-trip form: exact
     }
-}
-
-// The recorded text names the gains file it loaded on the bench PC; the header's gains
-// are those values, so the file is not needed (and may not exist here).
-std::string without_gains_file(const std::string& text) {
-    std::istringstream in(text);
-    std::string line, out;
-    while (std::getline(in, line))
-        if (line.rfind("gains_file:", 0) != 0) out += line + "\n";
-    return out;
 }
 
 std::vector<config::Override> gain_sets(const std::vector<config::Override>& sets) {
@@ -120,13 +72,7 @@ ReplayPlan plan_replay(const RecordedSetup& setup, const ReplayOptions& opt) {
                                       "use --set or --gains");
         for (const auto& s : opt.sets) so.sets.push_back(s);
         so.gains_file = opt.gains_file;
-        TempText tmp(sc["text"].get<std::string>(), ".yaml");
-        config::Scenario scenario;
-        try {
-            scenario = config::load_scenario(tmp.path(), so);
-        } catch (const config::ConfigError& e) {
-            throw config::ConfigError(tmp.reword(e.what(), "(the recording's scenario)"));
-        }
+        const config::Scenario scenario = load_recorded_scenario(sc["text"].get<std::string>(), so);
         p.map = config::sim_channel_map(scenario);
         p.spec = pipeline_spec(scenario, kind);
         p.spec.rate_hz = setup.rate_hz;
@@ -144,21 +90,20 @@ ReplayPlan plan_replay(const RecordedSetup& setup, const ReplayOptions& opt) {
         std::vector<config::Override> sets;
         if (setup.gains.is_object()) flatten(setup.gains, "gains", sets);
         sets.insert(sets.end(), opt.sets.begin(), opt.sets.end());
-        TempText tmp(without_gains_file(setup.config_text), ".yaml");
         try {
-            cfg = config::load_daemon_config(tmp.path(), sets);
+            cfg = load_recorded_config(setup.config_text, sets);
         } catch (const config::ConfigError& e) {
             // A sim-backend config names a scenario this machine may not have; replay does
             // not need it (the inputs are recorded), so judge the rest without it.
             std::vector<config::Override> card = sets;
             card.insert(card.begin(), {"daq.backend", "comedi"});
             try {
-                cfg = config::load_daemon_config(tmp.path(), card);
-                p.notes.push_back("the recorded config's simulated bench does not load here (" +
-                                  tmp.reword(e.what(), "(the recording's config)") + "); replayed without it");
+                cfg = load_recorded_config(setup.config_text, card);
             } catch (const config::ConfigError&) {
-                throw config::ConfigError(tmp.reword(e.what(), "(the recording's config)"));
+                throw e;
             }
+            p.notes.push_back(std::string("the recorded config's simulated bench does not load here (") + e.what() +
+                              "); replayed without it");
         }
     }
     if (!opt.gains_file.empty()) cfg.gains = config::load_gains_file(opt.gains_file, gain_sets(opt.sets));

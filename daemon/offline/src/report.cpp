@@ -1,6 +1,8 @@
 // `suspd report`: armed segments of a recording and their metrics from the measured signals.
 #include "suspd/offline/report.hpp"
 
+#include "suspd/offline/recorded_config.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -122,40 +124,6 @@ MeasuredChannels measured_channels(const YAML::Node& root) {
     return m;
 }
 
-// The recording's config text through the daemon's own loader. It holds gains_file as an
-// absolute path on the machine that recorded, which need not exist here, and the gains are
-// not needed: the key goes before loading. The loader reads files, so the text goes to a
-// private temporary file first. Throws ConfigError with the temporary name replaced.
-config::DaemonConfig load_recorded_config(YAML::Node root) {
-    if (root.IsMap()) {
-        root.remove("gains_file");
-        root.remove("extends");  // the text is already merged
-    }
-    YAML::Emitter em;
-    em << root;
-    std::string tmpl = (std::filesystem::temp_directory_path() / "suspd-report-XXXXXX.yaml").string();
-    const int fd = ::mkstemps(tmpl.data(), 5);
-    if (fd < 0) throw config::ConfigError("cannot create a temporary file for the recording's config");
-    const std::string text = em.c_str();
-    const bool wrote = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
-    ::close(fd);
-    struct Remove {
-        std::string p;
-        ~Remove() {
-            std::error_code ec;
-            std::filesystem::remove(p, ec);
-        }
-    } remove{tmpl};
-    if (!wrote) throw config::ConfigError("cannot write a temporary file for the recording's config");
-    try {
-        return config::load_daemon_config(tmpl);
-    } catch (const std::exception& e) {
-        std::string why = e.what();
-        for (std::size_t at; (at = why.find(tmpl)) != std::string::npos;) why.replace(at, tmpl.size(), "config");
-        throw config::ConfigError(why);
-    }
-}
-
 struct Setup {
     double rate_hz = 0.0;
     double xR = 0.04;
@@ -199,7 +167,7 @@ Setup setup_from_header(RecordingReport& rep, const std::string& header, const R
             } catch (const std::exception&) {
             }
             try {
-                cfg = load_recorded_config(YAML::Clone(root));
+                cfg = load_recorded_config(text);
                 have_cfg = true;
             } catch (const std::exception& e) {
                 rep.warnings.push_back(std::string("the recording's config does not load here (") + e.what() +
