@@ -43,6 +43,8 @@ pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 # The recording's block CRC (zlib's crc32).
 find_package(ZLIB REQUIRED)
+# Derivative-free, constrained optimisation for `suspd identify` and `suspd tune`.
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 find_package(Threads REQUIRED)
 
 # Dependencies point one way: daemon -> drivers, sim, control, config.

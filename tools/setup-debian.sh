@@ -9,6 +9,7 @@ PKGS=(
   libcomedi-dev libcomedi0
   libcli11-dev nlohmann-json3-dev
   libmatio-dev zlib1g-dev
+  libnlopt-cxx-dev
   clang libclang-rt-14-dev
   python3 python3-numpy python3-matplotlib python3-scipy
   # The Debian package (cmake --build build --target package) and its tests: dpkg-shlibdeps and

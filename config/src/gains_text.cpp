@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cstdio>
 
+#include "comment_text.hpp"
 #include "suspd/control/gain_table.hpp"
 
 namespace suspd::config {
@@ -42,6 +43,31 @@ std::string gains_change_text(const control::Gains& from, const control::Gains& 
         out += gain_text(f, f.get(to));
     }
     return out.empty() ? "unchanged" : out;
+}
+
+}  // namespace suspd::config
+
+namespace suspd::config {
+
+std::string gains_file_text(const control::Gains& g, const std::string& comment) {
+    std::string out = detail::comment_block(comment);
+    // Sections (adaptive.*) are contiguous in the table: open each once.
+    std::string section;
+    for (const control::GainField& f : control::gain_fields()) {
+        const std::string key(f.key);
+        const std::size_t dot = key.find('.');
+        const std::string sec = dot == std::string::npos ? "" : key.substr(0, dot);
+        const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);
+        if (sec != section) {
+            if (!sec.empty()) out += sec + ":\n";
+            section = sec;
+        }
+        const std::string kv = gain_text(f, f.get(g));  // "key=value", value in round-trip form
+        std::string line = (sec.empty() ? "" : "  ") + leaf + ": " + kv.substr(kv.find('=') + 1);
+        if (*f.unit != '\0') line += "  # " + std::string(f.unit);
+        out += line + "\n";
+    }
+    return out;
 }
 
 }  // namespace suspd::config

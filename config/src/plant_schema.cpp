@@ -1,38 +1,31 @@
 #include <cmath>
+#include <string_view>
 
 #include "schema.hpp"
+#include "suspd/config/plant_table.hpp"
 
 namespace suspd::config::detail {
 
+namespace {
+Range range_of(const PlantField& f) { return Range{f.lo, f.hi, f.lo_open, f.hi_open}; }
+}  // namespace
+
 void read_plant(Reader& r, sim::PlantParams& p) {
-    // Table 1 values are the defaults (sim/plant.hpp); bounds keep the model meaningful.
-    p.ms0 = r.number("ms0", p.ms0, Range::above(0), "kg");
-    p.mu = r.number("mu", p.mu, Range::above(0), "kg");
-    p.ks = r.number("ks", p.ks, Range::at_least(0), "N/m");
-    p.kt = r.number("kt", p.kt, Range::above(0), "N/m");
-    p.xR = r.number("xR", p.xR, Range::above(0), "m");
-    p.g = r.number("g", p.g, Range::at_least(0), "m/s^2");
-    p.kin = r.number("kin", p.kin, Range::above(0), "Pa/V");
-    p.u0 = r.number("u0", p.u0, Range::closed(0, 10), "V");
-    p.u_min = r.number("u_min", p.u_min, Range::closed(-10, 10), "V");
-    p.u_max = r.number("u_max", p.u_max, Range::closed(-10, 10), "V");
+    // Table 1 values are the defaults (sim/plant.hpp); the bounds are the plant table's.
+    Reader a = r.section("air");
+    for (const PlantField& f : plant_fields()) {
+        const std::string_view k(f.key);
+        if (k.starts_with("air.")) {
+            const std::string leaf(k.substr(4));
+            f.set(p, a.number(leaf, f.get(p), range_of(f), f.unit));
+        } else {
+            f.set(p, r.number(f.key, f.get(p), range_of(f), f.unit));
+        }
+    }
     if (p.u_max <= p.u_min) r.fail("u_max", "must be above u_min");
     if (p.u0 < p.u_min || p.u0 > p.u_max) r.fail("u0", "must lie in [u_min, u_max]");
-    p.tau_v = r.number("tau_v", p.tau_v, Range::at_least(0), "s");
-    p.slew_v_per_s = r.number("slew", p.slew_v_per_s, Range::at_least(0), "V/s");
-    p.cs = r.number("cs", p.cs, Range::at_least(0), "N s/m");
-    p.mass_amp = r.number("mass_amp", p.mass_amp, Range::at_least(0), "kg");
     if (p.mass_amp >= p.ms0) r.fail("mass_amp", "must be below ms0 (" + std::to_string(p.ms0) + " kg): the mass would vanish");
-    p.mass_omega = r.number("mass_omega", p.mass_omega, Range::at_least(0), "rad/s");
     p.mass_weight = r.boolean("mass_weight", p.mass_weight);
-    p.d1_amp = r.number("d1_amp", p.d1_amp, Range::at_least(0), "m/s");
-    p.d1_freq = r.number("d1_freq", p.d1_freq, Range::at_least(0), "Hz");
-    Reader a = r.section("air");
-    p.air.D = a.number("D", p.air.D, Range::above(0), "m");
-    p.air.r = a.number("r", p.air.r, Range::above(0), "m");
-    p.air.V0 = a.number("V0", p.air.V0, Range::above(0), "m^3");
-    p.air.P0 = a.number("P0", p.air.P0, Range::above(0), "Pa");
-    p.air.gamma = a.number("gamma", p.air.gamma, Range::closed(1.0, 1.67), "");
     a.finish();
 }
 

@@ -1,10 +1,14 @@
 #include "suspd/config/scenario.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <string_view>
 #include <cstdlib>
 #include <filesystem>
 
 #include "schema.hpp"
+#include "suspd/config/plant_file.hpp"
+#include "suspd/config/plant_table.hpp"
 
 namespace suspd::config {
 
@@ -83,6 +87,29 @@ control::Gains load_gains_file(const std::string& path, const std::vector<Overri
 }
 
 namespace {
+// Writes a plant file's values into the tree's `plant:` section ("air.D" under `air:`), as
+// round-trip text so the reader sees the exact doubles. `keep_present`: a key the section
+// already has wins (a scenario's own `plant:` keys over its `plant_file:`).
+void merge_plant(YAML::Node& root, const PlantValues& v, bool keep_present) {
+    // Fresh handles only (never `node = other`: assigning a yaml-cpp Node replaces its content).
+    if (!root["plant"] || root["plant"].IsNull()) root["plant"] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node plant = root["plant"];
+    if (!plant.IsMap()) return;  // the reader reports the section's type
+    for (const auto& [key, value] : v.values) {
+        const std::string_view k(key);
+        const bool nested = k.starts_with("air.");
+        if (nested && (!plant["air"] || plant["air"].IsNull())) plant["air"] = YAML::Node(YAML::NodeType::Map);
+        YAML::Node parent = nested ? plant["air"] : plant;
+        if (!parent.IsMap()) continue;
+        const std::string leaf(nested ? k.substr(4) : k);
+        const YAML::Node& existing = parent;
+        if (keep_present && existing[leaf]) continue;
+        char buf[32];
+        const auto r = std::to_chars(buf, buf + sizeof buf, value);
+        parent[leaf] = std::string(buf, r.ptr);
+    }
+}
+
 Scenario load(const std::string& name_or_file, const ScenarioOptions& opt) {
     Scenario sc;
     sc.file = resolve_scenario(name_or_file);
@@ -94,6 +121,23 @@ Scenario load(const std::string& name_or_file, const ScenarioOptions& opt) {
         // The gains file replaces the scenario's gains section; errors name the gains file.
         root["gains"] = detail::load_file(opt.gains_file);
         gains_src = opt.gains_file;
+    }
+    // Plant files: the scenario's own `plant_file:` (relative to the scenario) under its
+    // `plant:` keys, then --plant over both; --set over everything.
+    {
+        Reader pre(root, sc.file, "");
+        if (pre.has("plant_file")) {
+            std::string pf = pre.string("plant_file", "");
+            if (pf.empty()) pre.fail("plant_file", "must name a plant file");
+            if (fs::path(pf).is_relative()) pf = (fs::path(sc.file).parent_path() / pf).string();
+            merge_plant(root, load_plant_file(pf), true);
+            sc.plant_file = pf;
+        }
+        root.remove("plant_file");
+    }
+    if (!opt.plant_file.empty()) {
+        merge_plant(root, load_plant_file(opt.plant_file), false);
+        sc.plant_file = opt.plant_file;
     }
     if (!opt.road_csv.empty()) {
         YAML::Node road(YAML::NodeType::Map);
@@ -135,6 +179,15 @@ Scenario load(const std::string& name_or_file, const ScenarioOptions& opt) {
     }
     sc.feedback = ctl.choice("feedback", sc.feedback, {"estimate", "truth"});
     ctl.finish();
+
+    // Eqs. (16)-(18): the design model, by default the plant's nominal values.
+    sc.model = design_model(sc.plant);
+    Reader model = top.section("model");
+    sc.model.ms0 = model.number("ms0", sc.model.ms0, Range::above(0), "kg");
+    sc.model.ks = model.number("ks", sc.model.ks, Range::at_least(0), "N/m");
+    sc.model.Aas = model.number("Aas", sc.model.Aas, Range::above(0), "m^2");
+    sc.model.kin = model.number("kin", sc.model.kin, Range::above(0), "Pa/V");
+    model.finish();
 
     Reader gains = top.section("gains", gains_src);
     detail::read_gains(gains, sc.gains);

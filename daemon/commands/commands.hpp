@@ -19,6 +19,7 @@ struct SimArgs {
     double rate_hz = 0.0;     // 0: the scenario's
     std::string road_csv;
     std::string gains;
+    std::string plant;        // plant file (suspd identify's) over the scenario's plant
     std::vector<std::string> sets;
     bool json = false;
     std::string trace_dir;

@@ -23,6 +23,8 @@ void add_sim_command(CLI::App& app, SimArgs& a) {
     s->add_option("--rate", a.rate_hz, "Control rate in Hz (default: the scenario's)");
     s->add_option("--road-csv", a.road_csv, "Replace the road by a file of t,zr rows");
     s->add_option("--gains", a.gains, "Gain file (the same YAML the daemon loads)");
+    s->add_option("--plant", a.plant,
+                  "Plant file (keys of the scenario's plant: section, e.g. from suspd identify) over the scenario's plant");
     s->add_option("--set", a.sets, "Override one value: KEY=VALUE (dotted path, e.g. gains.lambda=12)");
     s->add_flag("--json", a.json, "Print one JSON object instead of the table");
     s->add_option("--trace", a.trace_dir, "Write one CSV trace per controller into DIR");
@@ -102,6 +104,7 @@ int run_sim_command(const SimArgs& a) {
     try {
         config::ScenarioOptions opt;
         opt.gains_file = a.gains;
+        opt.plant_file = a.plant;
         for (const auto& s : a.sets) opt.sets.push_back(config::parse_override(s));
         if (a.rate_hz != 0.0) opt.sets.push_back({"control.rate", std::to_string(a.rate_hz)});
         if (!a.controllers.empty()) opt.sets.push_back({"control.controllers", a.controllers});

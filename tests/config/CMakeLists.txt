@@ -8,5 +8,6 @@ suspd_test(test_config
     test_sim_bench.cpp
     test_key_origin.cpp
     test_metrics_weighting.cpp
+    test_plant_file.cpp
   LIBS suspd_config
   LABELS unit)

@@ -135,7 +135,7 @@ TEST_CASE("config/robust: a top level that is not a mapping, with overrides") {
     const std::string f = write("scalar.yaml", "just a word\n");
     CHECK(config_error_of([&] { config::load_daemon_config(f, {{"loop.rate", "100"}}); }) ==
           f + ":1:1: top level: expected a mapping of keys");
-    CHECK(config_error_of([&] { config::load_scenario(f, {{}, {}, {{"duration", "1"}}}); }) ==
+    CHECK(config_error_of([&] { config::ScenarioOptions o; o.sets = {{"duration", "1"}}; config::load_scenario(f, o); }) ==
           f + ":1:1: top level: expected a mapping of keys");
     CHECK(config_error_of([&] { config::load_gains_file(f, {{"eta", "1"}}); }) ==
           f + ":1:1: top level: expected a mapping of keys");

@@ -2,6 +2,7 @@
 // bit-identically, and its measured road drives the simulated bench to the same metrics.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <fstream>
 
 #include "../daemon/temp_file.hpp"
@@ -105,4 +106,28 @@ TEST_CASE("sim --record: --gains on replay replaces the recorded gains (and then
     CHECK_FALSE(b.identical);
     CHECK(b.first_diff_tick.has_value());
     (void)a;
+}
+
+TEST_CASE("sim --record --plant: the plant file's values are in the header, so replay needs no file") {
+    test::TempFile rec("sim-plant");
+    test::TempFile pf("sim-plant-yaml");
+    std::ofstream(pf.path) << "ms0: 37.5\ncs: 212.25\ntau_v: 0.015\n";
+    config::ScenarioOptions opt;
+    opt.plant_file = pf.path;
+    opt.sets = {{"control.controllers", "smc-ndob"}, {"duration", "3"}};
+    const config::Scenario sc = config::load_scenario("paper-bump", opt);
+    REQUIRE(sc.plant.cs == 212.25);
+    {
+        daemon::RecordingWriter w;
+        REQUIRE(w.open(rec.path, daemon::sim_recording_header(sc, control::ControllerKind::SmcNdob, opt.sets),
+                       daemon::RecordingWriter::OpenMode::Truncate));
+        daemon::SimRunExtras x;
+        x.record = &w;
+        (void)daemon::run_scenario(sc, control::ControllerKind::SmcNdob, nullptr, x);
+        REQUIRE(w.close());
+    }
+    std::filesystem::remove(pf.path);  // gone: the header alone must rebuild the plant
+    const daemon::ReplayResult rep = daemon::replay_recording(rec.path, {});
+    CHECK(rep.identical);
+    CHECK(rep.ticks == 3000);
 }

@@ -75,7 +75,20 @@ config::DaemonConfig load_recorded_config(const std::string& text, const std::ve
 }
 
 config::Scenario load_recorded_scenario(const std::string& text, const config::ScenarioOptions& opt) {
-    TempText tmp(text);
+    // The header's sets hold the plant in force exactly; the scenario's plant_file: would
+    // resolve against the temporary file's directory.
+    std::string stripped = text;
+    try {
+        YAML::Node root = YAML::Load(text);
+        if (root.IsMap() && root["plant_file"]) {
+            root.remove("plant_file");
+            YAML::Emitter em;
+            em << root;
+            stripped = std::string(em.c_str()) + "\n";
+        }
+    } catch (const YAML::Exception&) {  // the loader reports it, with its line
+    }
+    TempText tmp(stripped);
     try {
         return config::load_scenario(tmp.path(), opt);
     } catch (const config::ConfigError& e) {

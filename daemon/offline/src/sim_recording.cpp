@@ -1,10 +1,12 @@
 // `suspd sim --record` (a simulated run as a recording) and `--road-from` (a recording's
 // road as the simulated bench's road).
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
 
+#include "suspd/config/plant_table.hpp"
 #include "suspd/config/sim_bench.hpp"
 #include "suspd/offline/replay.hpp"
 #include "suspd/offline/sim_run.hpp"
@@ -35,6 +37,13 @@ std::string sim_recording_header(const config::Scenario& sc, control::Controller
     if (!in.good() && !in.eof()) throw std::runtime_error(sc.file + ": cannot read the scenario for the header");
     nlohmann::json s = nlohmann::json::array();
     for (const auto& o : sets) s.push_back(o.key + "=" + o.value);
+    // The plant in force, exactly: a plant file (--plant, the scenario's plant_file:) is not in
+    // the scenario's text, and replay drops the scenario's plant_file: key.
+    for (const config::PlantField& f : config::plant_fields()) {
+        char buf[32];
+        const auto r = std::to_chars(buf, buf + sizeof buf, f.get(sc.plant));
+        s.push_back("plant." + std::string(f.key) + "=" + std::string(buf, r.ptr));
+    }
     // The gains in force last, exactly (a --gains file is not in the scenario's text).
     const nlohmann::json gains = gains_json(sc.gains);
     flatten_gains(gains, "gains", s);

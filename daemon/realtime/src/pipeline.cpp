@@ -23,7 +23,7 @@ PipelineSpec pipeline_spec(const config::Scenario& sc, control::ControllerKind k
     s.estimator = sc.estimator;
     s.supervisor.enabled = false;
     s.supervisor.rattle_space = sc.plant.xR;
-    s.model = config::design_model(sc.plant);
+    s.model = sc.model;  // `model:`, by default the plant's nominal values
     s.gains = sc.gains;
     s.controller = kind;
     return s;

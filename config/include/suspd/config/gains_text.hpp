@@ -18,3 +18,12 @@ std::string gains_change_text(const control::Gains& from, const control::Gains& 
 std::string gain_text(const control::GainField& f, double value);
 
 }  // namespace suspd::config
+
+namespace suspd::config {
+
+// A whole gains file (the schema `load_gains_file`, `suspd run`'s gains_file and
+// `suspctl gains load` read): every field of the table, numbers in shortest round-trip form,
+// so loading it gives back `g` exactly. `comment` lines (split at '\n') go first as "# ...".
+std::string gains_file_text(const control::Gains& g, const std::string& comment);
+
+}  // namespace suspd::config

@@ -27,6 +27,7 @@ std::unique_ptr<sim::Road> make_road(const RoadSpec& r);
 struct Scenario {
     std::string name;
     std::string file;                 // where it was loaded from
+    std::string plant_file;           // the plant file(s) applied, "" if none (for messages)
     double duration = 15.0;           // s
     RoadSpec road{};
     sim::PlantParams plant{};
@@ -37,6 +38,10 @@ struct Scenario {
     std::vector<control::ControllerKind> controllers{control::ControllerKind::Passive,
                                                      control::ControllerKind::Smc,
                                                      control::ControllerKind::SmcNdob};
+    // The controller's design model, Eqs. (16)-(18) (`model:`; defaults: the plant's ms0, ks,
+    // Aas, kin). Separate from the plant so a study can hold the plant's mass elsewhere while
+    // the controller keeps the nominal one (suspd tune --mass).
+    control::DesignModel model{};
     control::Gains gains{};
     control::EstimatorParams estimator{};
     std::string feedback = "estimate";  // estimate | truth (true-state feedback, for studies)
@@ -55,6 +60,7 @@ struct ScenarioOptions {
     std::string gains_file;            // replaces the scenario's gains (same schema as the daemon's)
     std::string road_csv;              // replaces the scenario's road by a t,zr file
     std::vector<Override> sets;        // --set key=value, applied last
+    std::string plant_file;            // plant file (config/plant_file.hpp) over the scenario's plant
 };
 // Throws ConfigError with file:line:col, key and allowed range.
 Scenario load_scenario(const std::string& name_or_file, const ScenarioOptions& opt = {});
