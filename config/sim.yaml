@@ -11,6 +11,8 @@ recording:
 sim:
   scenario: paper-bump
   repeat: true
+  # plant_file: bench-plant.yaml   # a plant identified from the bench (suspd identify --out),
+  #                                # over the scenario's plant; relative to this file
 supervisor:
   # A desktop or VM without PREEMPT_RT wakes a few ms late now and then; on the bench
   # (bench.yaml) a gap of 5 ms while armed is a FAULT, here 50 ms is.

@@ -4,6 +4,7 @@
 
 #include "config_tree.hpp"
 #include "schema.hpp"
+#include "suspd/config/plant_file.hpp"
 #include "suspd/config/scenario.hpp"
 
 namespace suspd::config {
@@ -107,6 +108,14 @@ void read_service(Reader& top, DaemonConfig& c) {
     Reader simr = top.section("sim");
     c.sim.scenario = simr.string("scenario", c.sim.scenario);
     c.sim.repeat = simr.boolean("repeat", c.sim.repeat);
+    c.sim.plant_file = simr.string("plant_file", c.sim.plant_file);
+    if (!c.sim.plant_file.empty()) {
+        // Relative to the file that names it, as gains_file.
+        const std::filesystem::path pf(c.sim.plant_file);
+        if (pf.is_relative())
+            c.sim.plant_file = (std::filesystem::path(simr.file_of("plant_file")).parent_path() / pf).string();
+        if (c.backend == "sim") (void)load_plant_file(c.sim.plant_file);  // its own file:line errors
+    }
     // On the simulated bench the scenario is part of the config: a wrong name is this
     // file's error, at this key, not a failure later at start-up.
     if (c.backend == "sim") {
@@ -165,6 +174,7 @@ DaemonConfig load(const std::string& path, const std::vector<Override>& sets) {
     // What a recording keeps: the config in force, in one piece; gains_file as resolved,
     // since the text no longer sits next to the file it was relative to.
     if (!c.gains_file.empty()) tree.root["gains_file"] = c.gains_file;
+    if (!c.sim.plant_file.empty()) tree.root["sim"]["plant_file"] = c.sim.plant_file;
     c.text = detail::emit_yaml(tree.root);
     return c;
 }

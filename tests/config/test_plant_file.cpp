@@ -3,6 +3,9 @@
 // and whole gain files written by gains_file_text loading back exactly.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+
+#include "suspd/config/daemon_config.hpp"
 #include "suspd/config/gains_text.hpp"
 #include "suspd/config/plant_file.hpp"
 #include "suspd/config/plant_table.hpp"
@@ -120,4 +123,16 @@ TEST_CASE("gains_file_text: a whole gain file that loads back to the same gains,
         INFO(fld.key);
         CHECK(fld.get(back) == fld.get(g));
     }
+}
+
+TEST_CASE("daemon config sim.plant_file: resolved beside the config, checked when the backend is sim") {
+    write_file("suspd-plant-daemon", "p.yaml", "ms0: 38\n");
+    const std::string cfg = write_file("suspd-plant-daemon", "d.yaml",
+                                       "extends: " + suspd_test::source_dir() + "/config/sim.yaml\nsim:\n  plant_file: p.yaml\n");
+    const config::DaemonConfig c = config::load_daemon_config(cfg);
+    CHECK(c.sim.plant_file == (std::filesystem::temp_directory_path() / "suspd-plant-daemon" / "p.yaml").string());
+    CHECK_THAT(c.text, Catch::Contains(c.sim.plant_file));  // a recording keeps the resolved path
+    const std::string bad = write_file("suspd-plant-daemon", "bad.yaml",
+                                       "extends: " + suspd_test::source_dir() + "/config/sim.yaml\nsim:\n  plant_file: none.yaml\n");
+    CHECK_THAT(config_error_of([&] { config::load_daemon_config(bad); }), Catch::Contains("none.yaml"));
 }

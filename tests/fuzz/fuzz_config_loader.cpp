@@ -1,4 +1,4 @@
-// libFuzzer target: any bytes as a daemon config, a scenario and a gains file.
+// libFuzzer target: any bytes as a daemon config, a scenario, a gains file and a plant file.
 // The input is written to a private directory next to links to the shipped bench.yaml and
 // gains/, so `extends: bench.yaml` and `gains_file: gains/paper.yaml` resolve as in config/.
 #include <unistd.h>
@@ -12,6 +12,7 @@
 
 #include "fuzz_support.hpp"
 #include "suspd/config/daemon_config.hpp"
+#include "suspd/config/plant_file.hpp"
 #include "suspd/config/scenario.hpp"
 
 namespace fs = std::filesystem;
@@ -53,5 +54,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     suspd_fuzz::expect_only_config_errors("load_daemon_config", [] { (void)load_daemon_config(g_input); });
     suspd_fuzz::expect_only_config_errors("load_scenario", [] { (void)load_scenario(g_input); });
     suspd_fuzz::expect_only_config_errors("load_gains_file", [] { (void)load_gains_file(g_input); });
+    suspd_fuzz::expect_only_config_errors("load_plant_file", [] { (void)load_plant_file(g_input); });
     return 0;
 }

@@ -59,6 +59,9 @@ config::DaemonConfig load_recorded_config(const std::string& text, const std::ve
         if (root.IsMap()) {
             root.remove("gains_file");
             root.remove("extends");
+            // Resolved against the bench PC's files, which a replay need not have: a replay
+            // never simulates the plant (the recording holds what was measured).
+            if (root["sim"] && root["sim"].IsMap()) root["sim"].remove("plant_file");
         }
         YAML::Emitter em;
         em << root;

@@ -31,7 +31,9 @@ std::unique_ptr<drivers::Daq> make_daq(const config::DaemonConfig& cfg, const st
     }
     // The simulated bench: the scenario's plant, road, sensor realism and faults, behind
     // the bench's own channel map, advancing one period per tick.
-    const config::Scenario sc = config::load_scenario(cfg.sim.scenario);
+    config::ScenarioOptions opt;
+    opt.plant_file = cfg.sim.plant_file;
+    const config::Scenario sc = config::load_scenario(cfg.sim.scenario, opt);
     const drivers::SimDaqConfig dc = config::sim_daq_config(sc, cfg.loop.rate_hz);
     std::unique_ptr<sim::Road> road = config::make_road(sc.road);
     if (cfg.sim.repeat) road = sim::make_repeating_road(std::move(road), sc.duration);

@@ -38,6 +38,7 @@ struct RecordingSettings {
 struct SimSettings {
     std::string scenario = "paper-bump";
     bool repeat = true;          // the road repeats when the daemon outlives the scenario
+    std::string plant_file;      // a plant file (suspd identify's) over the scenario's plant; resolved
 };
 
 struct DaemonConfig {
