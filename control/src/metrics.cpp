@@ -48,7 +48,9 @@ void MetricsAccumulator::add(const MetricsSample& s) noexcept {
     sum_sq_ += s.acc * s.acc;
     sum_sq_w_ += aw2;
     sum_4_w_ += aw2 * aw2;  // VDV, ISO 2631-1 Eq. (6): the integral of aw^4 dt, times 1/dt
-    peak_w_ = std::fmax(peak_w_, std::fabs(aw));
+    // std::max, not std::fmax (a libm call at every plant substep): every value here is
+    // finite (checked above, and a stable filter of finite input), where the two agree.
+    peak_w_ = std::max(peak_w_, std::fabs(aw));
 
     // Running sum of aw^2 over the last round(fs) samples, ISO 2631-1 Eq. (4) (linear form).
     win_sum_ += aw2 - ring_[head_];
@@ -60,12 +62,14 @@ void MetricsAccumulator::add(const MetricsSample& s) noexcept {
         fresh_ = 0.0;
     }
     // Only whole windows count: a partial one would be an RMS over less than 1 s.
-    if (static_cast<std::size_t>(n_) >= ring_.size()) win_max_ = std::fmax(win_max_, win_sum_);
+    if (static_cast<std::size_t>(n_) >= ring_.size()) win_max_ = std::max(win_max_, win_sum_);
 
-    peak_.peak_acc = std::fmax(peak_.peak_acc, std::fabs(s.acc));
-    peak_.peak_x1 = std::fmax(peak_.peak_x1, std::fabs(s.x1));
-    peak_.peak_rsd = std::fmax(peak_.peak_rsd, std::fabs(s.deflection) / xR_);            // Eq. (A.1)
-    peak_.peak_rtf = std::fmax(peak_.peak_rtf, std::fabs(s.tire_force) / s.static_load);  // Eq. (A.2)
+    peak_.peak_acc = std::max(peak_.peak_acc, std::fabs(s.acc));
+    peak_.peak_x1 = std::max(peak_.peak_x1, std::fabs(s.x1));
+    // peak_rsd holds max |zs - zu| (m) until result() divides it by xR, Eq. (A.1): rounding
+    // is monotonic, so that is bit for bit the max of the quotients, one division per run.
+    peak_.peak_rsd = std::max(peak_.peak_rsd, std::fabs(s.deflection));
+    peak_.peak_rtf = std::max(peak_.peak_rtf, std::fabs(s.tire_force) / s.static_load);  // Eq. (A.2)
     if (s.saturated) ++n_sat_;
     if (s.liftoff) ++n_lift_;
 }
@@ -73,6 +77,7 @@ void MetricsAccumulator::add(const MetricsSample& s) noexcept {
 Metrics MetricsAccumulator::result() const noexcept {
     Metrics m = peak_;
     if (n_ == 0) return Metrics{};
+    m.peak_rsd = peak_.peak_rsd / xR_;  // Eq. (A.1), see add()
     const double n = static_cast<double>(n_);
     m.rms_acc = std::sqrt(sum_sq_ / n);
     m.rms_acc_w = std::sqrt(sum_sq_w_ / n);

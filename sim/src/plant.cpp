@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "suspd/sim/fast_sin.hpp"
 #include "suspd/sim/regulator.hpp"
 #include "suspd/sim/rk4.hpp"
 
@@ -61,6 +62,9 @@ void Plant::reset(const PlantState& s) noexcept {
     rot_h_ = -1.0;
     last_road_ = nullptr;
     last_zr_ = 0.0;
+    road_n_ = 0;
+    road_rot_h_ = -1.0;
+    end_valid_ = false;  // the rest state's derivative assumed zr = 0: not a step's start
     settle(make_node(s_.uv, 0.0, pm_, pd_), {s_.x1, s_.x2, s_.x3, s_.x4}, true);
 }
 
@@ -86,6 +90,29 @@ void Plant::set_rotations(double h) noexcept {
     rd_full_ = exact_phase<Phase>(w_d1_, h);
 }
 
+namespace {
+// sin, cos of w t + phase, evaluated (the re-anchoring of a road's sine).
+template <class P>
+P road_phase(const RoadSine& r, double t) noexcept {
+    const double x = r.omega * t + r.phase;
+    return P{fast_sin(x), fast_cos(x)};
+}
+}  // namespace
+
+void Plant::bind_road(const Road& road) noexcept {
+    const std::size_t n = road.sines(road_sine_.data(), kMaxRoadSines);
+    road_n_ = n <= kMaxRoadSines ? n : 0;
+    road_rot_h_ = -1.0;
+    for (std::size_t i = 0; i < road_n_; ++i) road_ph_[i] = road_phase<Phase>(road_sine_[i], t_);
+}
+
+double Plant::road_zr(const Road& road, double t, const Phase* ph) const noexcept {
+    // zr = base(t) + sum_i A_i sin(w_i t + phi_i), summed in the order the roads' zr() sum.
+    double sum = road_sine_[0].amplitude * ph[0].s;
+    for (std::size_t i = 1; i < road_n_; ++i) sum += road_sine_[i].amplitude * ph[i].s;
+    return road.base(t) + sum;
+}
+
 void Plant::settle(const Node& n, const std::array<double, 4>& y, bool exact) noexcept {
     const double a = y[0] - y[2];
     // The new anchor by the series about the old one (exact to rounding) but every
@@ -108,6 +135,9 @@ void Plant::settle(const Node& n, const std::array<double, 4>& y, bool exact) no
     out_.zr = n.zr;
     out_.d1 = n.d1;
     out_.liftoff = Ft_free >= Ft_max_;
+    // The derivative here, as step()'s stage function would find it at this node and state
+    // (the same expressions, so the same bits): the next step's k1 if its node is this one.
+    end_rates_ = {y[1] + n.d1, out_.acc, y[3], (Fs - out_.Ft - n.Fu) * inv_mu_};
 }
 
 namespace {
@@ -151,10 +181,37 @@ bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
     const Phase pm_e = exact ? exact_phase<Phase>(p_.mass_omega, t1) : rotate(pm_, rm_full_);
     const Phase pd_e = exact ? exact_phase<Phase>(w_d1_, t1) : rotate(pd_, rd_full_);
 
-    const double zr0 = (&road == last_road_) ? last_zr_ : road.zr(t0);
-    const double zr1 = road.zr(t1);
-    const Node nodes[3] = {make_node(uv_s, zr0, pm_, pd_),
-                           make_node(uv_m, road.zr(tm), rotate(pm_, rm_half_), rotate(pd_, rd_half_)),
+    // The start node is the last step's end node (same road, same phases, same zr) unless
+    // the valve voltage changed: then its derivative, k1, is known from settle() too.
+    const bool same_road = &road == last_road_;
+    const bool reuse_start = same_road && end_valid_ && uv_s == end_uv_;
+    const double zr0 = same_road ? last_zr_ : road.zr(t0);
+
+    // The road at t + h/2 and t + h: its sinusoids by rotation like pm_/pd_ (exact on the
+    // same steps), its base evaluated; or zr() if it has no (or too many) sinusoids.
+    if (!same_road) bind_road(road);
+    std::array<Phase, kMaxRoadSines> road_m{}, road_e{};
+    double zrm, zr1;
+    if (road_n_ > 0) {
+        if (h != road_rot_h_) {
+            road_rot_h_ = h;
+            for (std::size_t i = 0; i < road_n_; ++i) {
+                road_half_[i] = exact_phase<Phase>(road_sine_[i].omega, 0.5 * h);
+                road_full_[i] = exact_phase<Phase>(road_sine_[i].omega, h);
+            }
+        }
+        for (std::size_t i = 0; i < road_n_; ++i) {
+            road_m[i] = rotate(road_ph_[i], road_half_[i]);
+            road_e[i] = exact ? road_phase<Phase>(road_sine_[i], t1) : rotate(road_ph_[i], road_full_[i]);
+        }
+        zrm = road_zr(road, tm, road_m.data());
+        zr1 = road_zr(road, t1, road_e.data());
+    } else {
+        zrm = road.zr(tm);
+        zr1 = road.zr(t1);
+    }
+    const Node nodes[3] = {reuse_start ? Node{} : make_node(uv_s, zr0, pm_, pd_),
+                           make_node(uv_m, zrm, rotate(pm_, rm_half_), rotate(pd_, rd_half_)),
                            make_node(uv_e, zr1, pm_e, pd_e)};
 
     // The stage derivative, Eqs. (1)-(6), (12); a = x1 - x3. Everything it reads is copied
@@ -179,7 +236,10 @@ bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
                 y[3],                                 // x3' = x4
                 (Fs - Ft - n.Fu) * st.inv_mu};        // Eq. (2)
     };
-    const Rk4State<4> y = rk4_step<4>(rates, t0, {s_.x1, s_.x2, s_.x3, s_.x4}, h);
+    const Rk4State<4> y0{s_.x1, s_.x2, s_.x3, s_.x4};
+    // One call site, so that the stages stay inlined.
+    const Rk4State<4> k1 = reuse_start ? end_rates_ : rates(Rk4Node::Start, t0, y0);
+    const Rk4State<4> y = rk4_step_from<4>(rates, t0, y0, k1, h);
 
     if (const char* bad = first_nonfinite(y, uv_e)) {
         bad_ = bad;
@@ -197,7 +257,10 @@ bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
     since_anchor_ = exact ? 0 : since_anchor_ + 1;
     last_road_ = &road;
     last_zr_ = zr1;
+    for (std::size_t i = 0; i < road_n_; ++i) road_ph_[i] = road_e[i];
     settle(nodes[2], y, exact);  // the outputs at the end of the step (finite: finite state and inputs)
+    end_valid_ = true;
+    end_uv_ = uv_e;
     return true;
 }
 

@@ -16,6 +16,11 @@ public:
     explicit SineRoad(const SineRoadParams& p) : amp_(p.amplitude), w_(kTwoPi * p.freq) {}
     // Eq. (47): zr = 0.02 sin(pi t) with the defaults.
     double zr(double t) const noexcept override { return amp_ * fast_sin(w_ * t); }
+    std::size_t sines(RoadSine* out, std::size_t max) const noexcept override {
+        if (max >= 1) out[0] = RoadSine{amp_, w_, 0.0};
+        return 1;
+    }
+    double base(double) const noexcept override { return 0.0; }
 
 private:
     double amp_, w_;
@@ -25,6 +30,19 @@ class BumpRoad final : public Road {
 public:
     explicit BumpRoad(const BumpRoadParams& p) : scale_(p.scale), rough_(p.rough) {}
     double zr(double t) const noexcept override {
+        double z = base(t);
+        // Eq. (48): d(t) = 0.002 sin 2 pi t + 0.002 sin 7.5 pi t, not scaled.
+        if (rough_) z += kRough * fast_sin(kW1 * t) + kRough * fast_sin(kW2 * t);
+        return z;
+    }
+    std::size_t sines(RoadSine* out, std::size_t max) const noexcept override {
+        if (!rough_) return 0;
+        if (max >= 1) out[0] = RoadSine{kRough, kW1, 0.0};
+        if (max >= 2) out[1] = RoadSine{kRough, kW2, 0.0};
+        return 2;
+    }
+    // The scaled polynomial of Eq. (48) alone.
+    double base(double t) const noexcept override {
         // Eq. (48): a bump (3.5..6.5 s) and a dip (8.5..11.5 s) of 0.0999 m at scale 1, C1 at the joints.
         double z = 0.0;
         if (t >= 3.5 && t < 5.0) {
@@ -40,13 +58,14 @@ public:
             const double s = t - 11.5;
             z = (-0.0592 * s - 0.1332) * s * s;
         }
-        z *= scale_;
-        // Eq. (48): d(t) = 0.002 sin 2 pi t + 0.002 sin 7.5 pi t, not scaled.
-        if (rough_) z += 0.002 * fast_sin(kTwoPi * t) + 0.002 * fast_sin(7.5 * std::numbers::pi * t);
-        return z;
+        return z * scale_;
     }
 
 private:
+    // Eq. (48)'s roughness d(t): amplitude (m) and the two angular frequencies (rad/s).
+    static constexpr double kRough = 0.002;
+    static constexpr double kW1 = kTwoPi;
+    static constexpr double kW2 = 7.5 * std::numbers::pi;
     double scale_;
     bool rough_;
 };

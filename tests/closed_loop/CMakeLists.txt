@@ -1,4 +1,5 @@
 suspd_test(test_closed_loop SOURCES test_paper_results.cpp test_determinism.cpp test_no_alloc_tick.cpp
+           test_golden_metrics.cpp
            LIBS suspd_offline LABELS closed_loop)
 
 # The command line as users meet it: exit codes and messages of `suspd sim`.

@@ -67,9 +67,11 @@ struct PlantOutputs {
 // equilibrium at ms0) the contact force is (ms0 + mu) g - kt (zu - zr), and a weight change
 // moves zu instead (with (ms(t) + mu) g as the bound, a light chassis would "lift off" while
 // the tire still carries it).
-// Cost: about 1000 instructions per step (~140 ns), almost all of it arithmetic: the sines
-// of ms(t) and d1(t) advance by rotation and the air spring's exp/log by a series, both
-// re-anchored exactly every kAnchorSteps steps.
+// Cost: about 600 instructions per step, almost all of it arithmetic: the sines of ms(t),
+// d1(t) and of a road made of a base plus a few sinusoids (Road::sines()) advance by rotation
+// and the air spring's exp/log by a series, all re-anchored exactly every kAnchorSteps steps;
+// the derivative at the start of a step is the one settle() found at the end of the last
+// whenever the valve voltage did not change in between.
 
 // Throws std::invalid_argument naming the first parameter that makes the model meaningless.
 void validate_plant_params(const PlantParams& p);
@@ -114,6 +116,11 @@ private:
     };
     Node make_node(double uv, double zr, Phase m, Phase d) const noexcept;
     void set_rotations(double h) noexcept;
+    // Takes the road's sinusoids (Road::sines()) if there are at most kMaxRoadSines, with
+    // their phases exactly at t_; else the road is evaluated by zr() at every node.
+    void bind_road(const Road& road) noexcept;
+    // zr at a node from the road's base and the rotated sines' phases ph.
+    double road_zr(const Road& road, double t, const Phase* ph) const noexcept;
     // Moves the volume anchor to the state y (exactly, or by the series from the old one) and
     // sets the outputs there, at node n.
     void settle(const Node& n, const std::array<double, 4>& y, bool exact) noexcept;
@@ -140,6 +147,18 @@ private:
     const Road* last_road_ = nullptr;
     double last_zr_ = 0.0;
     VolumeAnchor anchor_{};
+    // The road's sinusoids (bound to last_road_): their phases at t_, advanced like pm_/pd_
+    // (rotation by h/2 and h, exact every kAnchorSteps steps); road_n_ = 0: zr() instead.
+    static constexpr std::size_t kMaxRoadSines = 4;
+    std::size_t road_n_ = 0;
+    double road_rot_h_ = -1.0;
+    std::array<RoadSine, kMaxRoadSines> road_sine_{};
+    std::array<Phase, kMaxRoadSines> road_ph_{}, road_half_{}, road_full_{};
+    // The end node of the last step and the derivative there (from settle()): the next
+    // step's start node and k1 when its valve voltage is the same (end_valid_).
+    bool end_valid_ = false;
+    double end_uv_ = 0.0;
+    std::array<double, 4> end_rates_{};
 };
 
 }  // namespace suspd::sim

@@ -1,5 +1,6 @@
 // Road profiles (MODEL.md §3). \note zr() is real-time safe for every road.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -7,10 +8,26 @@
 
 namespace suspd::sim {
 
+// One sinusoidal term of a road: amplitude sin(omega t + phase).
+struct RoadSine {
+    double amplitude = 0.0;  // m
+    double omega = 0.0;      // rad/s
+    double phase = 0.0;      // rad
+};
+
 class Road {
 public:
     virtual ~Road() = default;
     virtual double zr(double t) const noexcept = 0;  // m
+    // A road that is a base profile plus a few sinusoids may say so:
+    //   zr(t) = base(t) + sum_i amplitude_i sin(omega_i t + phase_i)   (to rounding),
+    // so that a caller stepping through time at a fixed step (the plant) can advance the
+    // sines by rotation instead of evaluating them at every RK4 node. Returns how many terms
+    // there are and copies the first min(count, max) into out; 0 (the default): none, and
+    // base() is all of zr(). \note Real-time safe.
+    virtual std::size_t sines(RoadSine* /*out*/, std::size_t /*max*/) const noexcept { return 0; }
+    // zr(t) without the sines() terms. \note Real-time safe.
+    virtual double base(double t) const noexcept { return zr(t); }
 };
 
 // Eq. (47): zr = amplitude sin(2 pi freq t)
