@@ -1,7 +1,8 @@
 # daemon/: everything above the physics and the card, in rooms whose dependencies point
 # one way (top to bottom):
 #   commands/   suspd (main + one file per subcommand) and suspctl
-#   offline/    flat-out runs on the simulated bench (suspd sim)
+#   tuning/     model-based tuning: identify the bench from recordings, tune gains on it
+#   offline/    flat-out runs on the simulated bench (suspd sim), replay, report
 #   service/    what surrounds the loop in `suspd run`: socket server, loop commands,
 #               sd_notify, signals, RT set-up, the DAQ backend, the Daemon itself
 #   protocol/   the control socket's wire protocol and its client (all suspctl links)
@@ -22,11 +23,13 @@ suspd_room(protocol DEPS nlohmann_json::nlohmann_json)
 suspd_room(service DEPS suspd_realtime suspd_recording suspd_protocol suspd_config suspd_drivers
   spdlog::spdlog Threads::Threads)
 suspd_room(offline DEPS suspd_realtime suspd_recording suspd_config suspd_sim yaml-cpp)
+suspd_room(tuning DEPS suspd_offline suspd_recording suspd_config suspd_sim PkgConfig::NLOPT Threads::Threads)
 
 add_executable(suspd commands/main.cpp commands/run_command.cpp commands/sim_command.cpp
   commands/safe_output_command.cpp commands/recording_command.cpp commands/replay_command.cpp
-  commands/report_command.cpp commands/export_command.cpp)
-target_link_libraries(suspd PRIVATE suspd_service suspd_offline CLI11::CLI11)
+  commands/report_command.cpp commands/export_command.cpp commands/identify_command.cpp
+  commands/tune_command.cpp)
+target_link_libraries(suspd PRIVATE suspd_service suspd_offline suspd_tuning CLI11::CLI11)
 add_executable(suspctl commands/suspctl.cpp)
 target_link_libraries(suspctl PRIVATE suspd_protocol suspd_control CLI11::CLI11)
 

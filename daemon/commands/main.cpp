@@ -4,6 +4,8 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "identify_command.hpp"
+#include "tune_command.hpp"
 
 int main(int argc, char** argv) {
     using namespace suspd::daemon;
@@ -23,6 +25,8 @@ int main(int argc, char** argv) {
     add_replay_command(app, replay);
     add_report_command(app, report);
     add_export_command(app, exp);
+    IdentifyArgs& identify = add_identify_command(app);
+    TuneArgs& tune = add_tune_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -39,6 +43,8 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("replay")) return run_replay_command(replay);
         if (app.got_subcommand("report")) return run_report_command(report);
         if (app.got_subcommand("export")) return run_export_command(exp);
+        if (app.got_subcommand("identify")) return run_identify_command(identify);
+        if (app.got_subcommand("tune")) return run_tune_command(tune);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "suspd: %s\n", e.what());
         return kExitRunFailed;

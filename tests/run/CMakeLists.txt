@@ -21,13 +21,14 @@ if(SUSPD_TSAN_TESTS AND NOT SUSPD_SANITIZE)
     ${PROJECT_SOURCE_DIR}/control/include ${PROJECT_SOURCE_DIR}/sim/include ${PROJECT_SOURCE_DIR}/drivers/include
     ${PROJECT_SOURCE_DIR}/config/include ${PROJECT_SOURCE_DIR}/daemon/realtime/include
     ${PROJECT_SOURCE_DIR}/daemon/recording/include ${PROJECT_SOURCE_DIR}/daemon/protocol/include
-    ${PROJECT_SOURCE_DIR}/daemon/service/include ${PROJECT_SOURCE_DIR}/daemon/offline/include)
+    ${PROJECT_SOURCE_DIR}/daemon/service/include ${PROJECT_SOURCE_DIR}/daemon/offline/include
+    ${PROJECT_SOURCE_DIR}/daemon/tuning/include)
   target_compile_definitions(suspd_tsan_all PUBLIC EIGEN_MAX_ALIGN_BYTES=16
     SUSPD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" SUSPD_INSTALLED_CONFIG_DIR="/usr/share/suspd")
   target_compile_options(suspd_tsan_all PUBLIC -fsanitize=thread -fno-omit-frame-pointer -O1 -g)
   target_link_options(suspd_tsan_all PUBLIC -fsanitize=thread)
   target_link_libraries(suspd_tsan_all PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json
-    CLI11::CLI11 PkgConfig::COMEDI PkgConfig::MATIO ZLIB::ZLIB Threads::Threads)
+    CLI11::CLI11 PkgConfig::COMEDI PkgConfig::MATIO PkgConfig::NLOPT ZLIB::ZLIB Threads::Threads)
   add_executable(test_run_tsan ${PROJECT_SOURCE_DIR}/tests/support/catch_main.cpp
     ${PROJECT_SOURCE_DIR}/tests/support/no_alloc.cpp test_live_gains.cpp test_loop_no_alloc.cpp
     test_loop_timing.cpp ${PROJECT_SOURCE_DIR}/tests/socket/test_control_socket.cpp
