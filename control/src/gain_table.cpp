@@ -23,7 +23,7 @@ constexpr GainField number(const char* key, const char* unit, double lo, double 
     return GainField{key, GainType::Number, unit, lo, hi, lo_open, false, help, nullptr, get, set};
 }
 
-constexpr std::array<GainField, 12> kFields{{
+constexpr std::array<GainField, 15> kFields{{
     // Eq. (26): on S = 0, e1' = -lambda e1. 200 1/s is a 5 ms time constant (32 Hz), at the
     // 34 Hz wheel-hop mode; its term lambda e2 / g already asks half the authority at 0.1 m/s.
     number("lambda", "1/s", 0.0, 200.0, true, "sliding surface slope, Eq. (26)",
@@ -72,10 +72,28 @@ constexpr std::array<GainField, 12> kFields{{
     number("adaptive.eta_max", "m/s^2", 0.0, 200.0, true, "upper bound of the adapted switching gain (>= eta_min)",
            [](const Gains& g) noexcept { return g.adaptive.eta_max; },
            [](Gains& g, double v) noexcept { g.adaptive.eta_max = v; }),
+    // Regulator lag (valve_lag.hpp, docs/valve-lag.md). The issue measured 5-100 ms; 0.5 s
+    // (a 0.3 Hz regulator, below the 0.5 Hz d1 of Eq. 12 and the body mode) would need a
+    // lead of 0.5 / valve_filter_tau: that is a different valve, not a design lag.
+    number("valve_tau", "s", 0.0, 0.5, false,
+           "design lag of the pressure regulator, uv' = (u - uv)/valve_tau; 0: Assumption 1, the paper's law",
+           [](const Gains& g) noexcept { return g.valve_tau; },
+           [](Gains& g, double v) noexcept { g.valve_tau = v; }),
+    // The discrete law is exact for any k Ts (the error decays as e^(-k Ts) per tick); 1e4
+    // 1/s is dead-beat at 1 kHz already. k acts only after the valve saturated.
+    number("valve_k", "1/s", 0.0, 1e4, true, "decay rate of the regulator tracking error after saturation",
+           [](const Gains& g) noexcept { return g.valve_k; },
+           [](Gains& g, double v) noexcept { g.valve_k = v; }),
+    // The compensator's lead is (1 + valve_tau s)/(1 + valve_filter_tau s): at 0.1 s the
+    // residual lag is as long as the lag it compensates, nothing is gained.
+    number("valve_filter_tau", "s", 0.0, 0.1, false,
+           "dynamic-surface filter of the desired regulator voltage; 0: plain backward difference",
+           [](const Gains& g) noexcept { return g.valve_filter_tau; },
+           [](Gains& g, double v) noexcept { g.valve_filter_tau = v; }),
 }};
 
 // A new member of Gains needs a row above (and in check_gains when it has rules of its own).
-static_assert(sizeof(Gains) == 96, "Gains changed: update kFields (LP64 layout: 11 doubles, an enum, a bool)");
+static_assert(sizeof(Gains) == 120, "Gains changed: update kFields (LP64 layout: 14 doubles, an enum, a bool)");
 
 constexpr bool equal(const char* a, std::string_view b) noexcept { return std::string_view(a) == b; }
 

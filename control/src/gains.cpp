@@ -31,6 +31,11 @@ const char* check_gains(const Gains& g) noexcept {
         if (!std::isfinite(a.eta_max) || a.eta_max < a.eta_min)
             return "adaptive.eta_max must be finite and >= adaptive.eta_min";
     }
+    // Regulator-lag compensation (valve_lag.hpp): every value is used even when
+    // valve_tau = 0, so a later switch-on finds sane ones.
+    if (!non_negative(g.valve_tau)) return "valve_tau must be finite and >= 0";
+    if (!positive(g.valve_k)) return "valve_k must be finite and > 0";
+    if (!non_negative(g.valve_filter_tau)) return "valve_filter_tau must be finite and >= 0";
     return nullptr;
 }
 

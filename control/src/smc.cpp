@@ -9,7 +9,8 @@ namespace suspd::control {
 
 SmcController::SmcController(const DesignModel& model, const ValveRange& valve, const Gains& gains,
                              double Ts)
-    : model_(model), valve_(valve), gains_(gains), Ts_(Ts), inv_g_(1.0 / model.g()), eta_(gains.eta) {
+    : model_(model), valve_(valve), gains_(gains), Ts_(Ts), inv_g_(1.0 / model.g()), eta_(gains.eta),
+      lag_(gains, valve, Ts) {
     detail::require(check_design_model(model), "SmcController");
     detail::require(check_valve_range(valve), "SmcController");
     detail::require(check_gains(gains), "SmcController");
@@ -18,8 +19,12 @@ SmcController::SmcController(const DesignModel& model, const ValveRange& valve, 
     reset(ControlInput{});
 }
 
-void SmcController::reset(const ControlInput&) noexcept {
+void SmcController::reset(const ControlInput& in) noexcept {
     eta_ = gains_.adaptive.enabled ? adapt_.initial(gains_.eta) : gains_.eta;
+    lag_.reset(in.u_applied);
+    reset_x1_ = in.x1;
+    reset_x2_ = in.x2;
+    fresh_ = true;
 }
 
 ControlOutput SmcController::update(const ControlInput& in) noexcept {
@@ -31,13 +36,21 @@ ControlOutput SmcController::update(const ControlInput& in) noexcept {
     // u = g^-1 (-lambda e2 - f(x) + xd'' - eta sw(S))
     const double u = inv_g_ * (-k.lambda * e2 - model_.f(in.x1) + in.ref.xd_ddot -
                                eta * switch_value(k.switching, S, k.phi));
-    const double u_raw = valve_.u0 + u;
-    if (!std::isfinite(u_raw) || !std::isfinite(S) || !std::isfinite(eta)) {
+    // The command (Assumption 1) or, with the regulator lag, the desired regulator voltage
+    // that the valve stage turns into the command (valve_lag.hpp).
+    const bool same_sample = fresh_ && in.x1 == reset_x1_ && in.x2 == reset_x2_;
+    ValveLagStep vs = lag_.propagate(in.u_applied, same_sample);
+    lag_.command(vs, valve_.u0 + u);
+    const double u_raw = vs.u_raw;
+    if (!std::isfinite(u_raw) || !std::isfinite(S) || !std::isfinite(eta) || !std::isfinite(vs.uv_hat) ||
+        !std::isfinite(vs.uv_f)) {
         ControlOutput bad = failed_output(valve_);
         bad.eta = eta_;
         return bad;
     }
     eta_ = eta;  // commit
+    lag_.commit(vs);
+    fresh_ = false;
     ControlOutput out = valve_output(u_raw, valve_);
     out.S = S;
     out.eta = eta;
@@ -49,6 +62,7 @@ void SmcController::set_gains(const Gains& g) noexcept {
     const bool was_adaptive = gains_.adaptive.enabled;
     gains_ = g;
     eta_ = eta_after_gain_change(adapt_, was_adaptive, g, eta_, Ts_);
+    lag_.set_gains(g);  // uv^ kept; switching on restarts the filter (bumpless)
 }
 
 }  // namespace suspd::control

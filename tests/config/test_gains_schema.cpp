@@ -89,7 +89,8 @@ TEST_CASE("config/gains: requests round-trip the gains in force bit for bit") {
 TEST_CASE("config/gains: gains_summary names every field from the table") {
     CHECK(config::gains_summary(control::Gains{}) ==
           "lambda=10 eta=20 v1=2 v2=2 switching=sat phi=0.1 d1dot_tau=0.01 adaptive.enabled=false "
-          "adaptive.kappa=50 adaptive.leakage=0.5 adaptive.eta_min=5 adaptive.eta_max=60");
+          "adaptive.kappa=50 adaptive.leakage=0.5 adaptive.eta_min=5 adaptive.eta_max=60 valve_tau=0 "
+          "valve_k=20 valve_filter_tau=0.01");
     control::Gains g;
     g.switching = control::SwitchingKind::Sign;
     g.adaptive.enabled = true;

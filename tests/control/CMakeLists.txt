@@ -15,3 +15,14 @@ suspd_test(suspd_control_tests
     test_weighting.cpp
   LIBS suspd_control
   LABELS unit control)
+
+# The regulator-lag extension (docs/valve-lag.md): the unit tests compare the valve estimate
+# with the simulated bench's regulator; the closed-loop ones run the bench's pipeline.
+suspd_test(suspd_control_valve_lag_tests
+  SOURCES test_valve_lag.cpp
+  LIBS suspd_control suspd_sim
+  LABELS unit control)
+suspd_test(suspd_control_valve_lag_closed_loop_tests
+  SOURCES test_valve_lag_closed_loop.cpp
+  LIBS suspd_offline
+  LABELS control closed_loop)

@@ -18,7 +18,8 @@ TEST_CASE("control/gain_table: every gain, in file order", "[control][gain_table
     for (const GainField& f : gain_fields()) keys.emplace_back(f.key);
     CHECK(keys == std::vector<std::string>{"lambda", "eta", "v1", "v2", "switching", "phi", "d1dot_tau",
                                            "adaptive.enabled", "adaptive.kappa", "adaptive.leakage",
-                                           "adaptive.eta_min", "adaptive.eta_max"});
+                                           "adaptive.eta_min", "adaptive.eta_max", "valve_tau", "valve_k",
+                                           "valve_filter_tau"});
     for (const GainField& f : gain_fields()) {
         INFO(f.key);
         CHECK(find_gain_field(f.key) == &f);
@@ -66,7 +67,8 @@ TEST_CASE("control/gain_table: physically sensible upper bounds", "[control][gai
     for (const Bound b : {Bound{"lambda", 200}, Bound{"eta", 200}, Bound{"v1", 1000}, Bound{"v2", 1000},
                           Bound{"phi", 10}, Bound{"d1dot_tau", 1}, Bound{"adaptive.kappa", 1e4},
                           Bound{"adaptive.leakage", 100}, Bound{"adaptive.eta_min", 200},
-                          Bound{"adaptive.eta_max", 200}}) {
+                          Bound{"adaptive.eta_max", 200}, Bound{"valve_tau", 0.5}, Bound{"valve_k", 1e4},
+                          Bound{"valve_filter_tau", 0.1}}) {
         INFO(b.key);
         const GainField* f = find_gain_field(b.key);
         REQUIRE(f != nullptr);
@@ -78,11 +80,11 @@ TEST_CASE("control/gain_table: physically sensible upper bounds", "[control][gai
         CHECK_FALSE(gain_value_ok(*f, INFINITY));
     }
     // Eq. (31): strictly positive where the stability proof needs it; 0 allowed where it means "off".
-    for (const char* k : {"lambda", "eta", "v1", "v2", "phi", "adaptive.eta_min", "adaptive.eta_max"}) {
+    for (const char* k : {"lambda", "eta", "v1", "v2", "phi", "adaptive.eta_min", "adaptive.eta_max", "valve_k"}) {
         INFO(k);
         CHECK_FALSE(gain_value_ok(*find_gain_field(k), 0.0));
     }
-    for (const char* k : {"d1dot_tau", "adaptive.kappa", "adaptive.leakage"}) {
+    for (const char* k : {"d1dot_tau", "adaptive.kappa", "adaptive.leakage", "valve_tau", "valve_filter_tau"}) {
         INFO(k);
         CHECK(gain_value_ok(*find_gain_field(k), 0.0));
         CHECK_FALSE(gain_value_ok(*find_gain_field(k), -1e-9));

@@ -25,7 +25,8 @@ struct GainField {
 };
 
 // In file order: lambda, eta, v1, v2, switching, phi, d1dot_tau, adaptive.enabled,
-// adaptive.kappa, adaptive.leakage, adaptive.eta_min, adaptive.eta_max.
+// adaptive.kappa, adaptive.leakage, adaptive.eta_min, adaptive.eta_max, valve_tau, valve_k,
+// valve_filter_tau.
 // \note Real-time safe (returns a view of static data).
 std::span<const GainField> gain_fields() noexcept;
 // nullptr when no field has this key. \note Real-time safe.

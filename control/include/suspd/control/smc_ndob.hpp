@@ -5,10 +5,15 @@
 //   u   = ueq + un                                                          Eq. (28)
 // e1 = x1 - xd, e2 = x2 - xd' (Eq. 27). On the design model with exact d^ this gives
 // S' = -eta sw(S). The observer (ndob.hpp) is fed the applied (saturated) input.
+// With gains.valve_tau > 0 (valve_lag.hpp, docs/valve-lag.md) the design model carries the
+// regulator's lag: the observer is fed the estimated regulator voltage uv^ instead, the law
+// above gives the desired regulator voltage uv* = u0 + u, and a dynamic-surface/backstepping
+// step on the valve state turns it into the command. valve_tau = 0 is the paper's law.
 #pragma once
 #include "suspd/control/ndob.hpp"
 #include "suspd/control/switching.hpp"
 #include "suspd/control/types.hpp"
+#include "suspd/control/valve_lag.hpp"
 
 namespace suspd::control {
 
@@ -30,6 +35,8 @@ public:
     const Gains& gains() const noexcept override { return gains_; }
 
     const Ndob& observer() const noexcept { return ndob_; }
+    // The regulator-lag stage (its uv^ follows the applied voltage even when it is off).
+    const ValveLag& valve_lag() const noexcept { return lag_; }
     // The switching gain the next tick starts from.
     double eta() const noexcept { return eta_; }
 
@@ -42,6 +49,9 @@ private:
     Ndob ndob_;
     AdaptiveGainIntegrator adapt_;
     double eta_;
+    ValveLag lag_;
+    double reset_x1_ = 0.0, reset_x2_ = 0.0;  // the reset sample (no time passes on it)
+    bool fresh_ = true;                        // no update since reset()
 };
 
 }  // namespace suspd::control

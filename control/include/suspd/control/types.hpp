@@ -44,6 +44,12 @@ struct Gains {
     double phi = 0.1;       // m/s, boundary layer width for sat(S/phi)
     double d1dot_tau = 0.01;  // s, low-pass on the backward difference of d1hat (Eq. 29)
     AdaptiveGain adaptive{};
+    // Regulator-lag compensation (valve_lag.hpp, docs/valve-lag.md): the design model's
+    // regulator lag uv' = (u - uv)/valve_tau. 0: Assumption 1 (P = kin u at once), the
+    // paper's law bit for bit.
+    double valve_tau = 0.0;          // s, design lag of the pressure regulator
+    double valve_k = 20.0;           // 1/s, decay rate of the valve tracking error z = uv^ - uv_f
+    double valve_filter_tau = 0.01;  // s, dynamic-surface filter of the desired voltage uv*
 };
 
 // Returns nullptr when the gains satisfy Eq. (31) and are usable, else a static
