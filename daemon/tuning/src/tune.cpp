@@ -234,8 +234,6 @@ struct Tuner::Impl {
     std::vector<const control::GainField*> fields;
     control::Gains start{};
     unsigned jobs = 1;
-    bool nominal_model = true;
-    bool model_probed = false;
     std::vector<std::string> warnings;
 
     struct Case {
@@ -271,23 +269,7 @@ struct Tuner::Impl {
         if (!m) return config::load_scenario(name, so);
         so.sets.push_back({"plant.ms0", number_text(*m)});
         so.sets.push_back({"plant.mass_amp", "0"});
-        if (nominal_model) {
-            config::ScenarioOptions with_model = so;
-            with_model.sets.push_back({"model.ms0", number_text(base.plant.ms0)});
-            try {
-                config::Scenario sc = config::load_scenario(name, with_model);
-                model_probed = true;
-                return sc;
-            } catch (const config::ConfigError& e) {
-                // The scenario loader without a `model:` section: only that is tolerated.
-                if (model_probed || std::string(e.what()).find("model") == std::string::npos) throw;
-                nominal_model = false;
-                warnings.push_back(
-                    "this build's scenarios have no `model:` section: the controller's design model follows "
-                    "each case's plant mass (it knows the mass) instead of the nominal " +
-                    number_text(base.plant.ms0) + " kg");
-            }
-        }
+        so.sets.push_back({"model.ms0", number_text(base.model.ms0)});  // Eqs. (16)-(18) keep the nominal
         return config::load_scenario(name, so);
     }
 
@@ -473,7 +455,6 @@ const TuneOptions& Tuner::options() const noexcept { return impl_->opt; }
 const std::vector<Variable>& Tuner::variables() const noexcept { return impl_->vars; }
 const control::Gains& Tuner::start() const noexcept { return impl_->start; }
 unsigned Tuner::jobs() const noexcept { return impl_->jobs; }
-bool Tuner::nominal_design_model() const noexcept { return impl_->nominal_model; }
 const std::vector<std::string>& Tuner::warnings() const noexcept { return impl_->warnings; }
 
 std::string Tuner::case_list() const {

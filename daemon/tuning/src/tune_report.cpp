@@ -211,7 +211,6 @@ nlohmann::ordered_json result_json(const Tuner& tuner, const TuneResult& r, cons
     j["jobs"] = tuner.jobs();
     j["controller"] = control::to_string(o.controller);
     j["sensors"] = o.sensors.empty() ? std::string("scenario") : o.sensors;
-    j["nominal_design_model"] = tuner.nominal_design_model();
     j["seconds"] = r.seconds;
     nlohmann::ordered_json cases = nlohmann::ordered_json::array();
     for (const auto& c : r.cases) cases.push_back(case_json(c));
@@ -230,9 +229,7 @@ std::string gains_comment(const Tuner& tuner, const TuneResult& r, const std::st
     s += "Gains found by `suspd tune` (docs/tune.md) on " + date + "\n";
     s += "command: " + command_line + "\n";
     s += "scenarios: " + join(o.scenarios, ", ") + (o.plant_file.empty() ? "" : "; plant file " + o.plant_file) + "\n";
-    s += "masses: " + masses_text(o) +
-         (tuner.nominal_design_model() ? "; design model at the nominal mass" : "; design model at each plant mass") +
-         "\n";
+    s += "masses: " + masses_text(o) + "; design model at the nominal mass\n";
     s += "cases: " + tuner.case_list() + "\n";
     s += "controller: " + std::string(control::to_string(o.controller)) + ", sensors " +
          (o.sensors.empty() ? std::string("as each scenario") : o.sensors) + "\n";

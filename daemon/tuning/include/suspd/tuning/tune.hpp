@@ -133,9 +133,6 @@ public:
     const std::vector<Variable>& variables() const noexcept;
     const control::Gains& start() const noexcept;
     unsigned jobs() const noexcept;
-    // False when the scenario loader has no `model:` section yet: then the controller's
-    // design model follows each case's plant mass instead of the nominal one.
-    bool nominal_design_model() const noexcept;
     const std::vector<std::string>& warnings() const noexcept;
     std::string case_list() const;  // "paper-bump@13.4 kg, ..."
 
