@@ -18,6 +18,7 @@
 #include "suspd/config/error.hpp"
 #include "suspd/config/plant_file.hpp"
 #include "suspd/tuning/identify.hpp"
+#include "suspd/tuning/tune_args.hpp"
 
 namespace suspd::daemon {
 
@@ -81,17 +82,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
     return out;
 }
 
-double parse_number(const std::string& text, const std::string& what) {
-    try {
-        std::size_t used = 0;
-        const double v = std::stod(text, &used);
-        if (used != text.size()) throw std::invalid_argument("trailing");
-        return v;
-    } catch (const std::exception&) {
-        throw tuning::IdentifyInputError(what + ": '" + text + "' is not a number");
-    }
-}
-
 }  // namespace
 
 int run_identify_command(const IdentifyArgs& a) {
@@ -109,11 +99,12 @@ int run_identify_command(const IdentifyArgs& a) {
         opt.seed = static_cast<std::uint64_t>(a.seed);
         opt.threads = a.threads;
         for (const std::string& r : a.ranges) {
-            const auto eq = r.find('='), colon = r.find(':');
-            if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-                throw tuning::IdentifyInputError("--range '" + r + "': expected KEY=LO:HI");
-            opt.ranges.push_back({r.substr(0, eq), parse_number(r.substr(eq + 1, colon - eq - 1), "--range " + r),
-                                  parse_number(r.substr(colon + 1), "--range " + r)});
+            try {
+                const tuning::GainBound b = tuning::parse_bound(r, "--range");  // KEY=LO:HI, as tune's --bounds
+                opt.ranges.push_back({b.key, b.lo, b.hi});
+            } catch (const tuning::TuneError& e) {
+                throw tuning::IdentifyInputError(e.what());
+            }
         }
         if (!a.plant.empty()) {
             const config::PlantValues pv = config::load_plant_file(a.plant);

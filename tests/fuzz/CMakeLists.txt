@@ -1,6 +1,6 @@
 # Fuzz targets of the config loaders, the --set/request override path, the control
-# protocol and the recording reader with `recording info`'s summary (libFuzzer, clang,
-# ASan + UBSan).
+# protocol, the recording reader with `recording info`'s summary and tune's/identify's
+# argument parsers (libFuzzer, clang, ASan + UBSan).
 #
 # Two ways in:
 # - from suspd's own build (tests/CMakeLists.txt adds this room): registers CTest tests,
@@ -60,6 +60,11 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(ZLIB REQUIRED)
   target_link_libraries(suspd_recording_read PUBLIC suspd_control suspd_drivers nlohmann_json::nlohmann_json ZLIB::ZLIB)
   if(SUSPD_FUZZ)
+    # suspd tune's and identify's argument parsers: one file of the tuning room, on control/.
+    add_executable(fuzz_tune_args fuzz_tune_args.cpp ${SUSPD_ROOT}/daemon/tuning/src/tune_args.cpp)
+    target_include_directories(fuzz_tune_args PRIVATE ${SUSPD_ROOT}/daemon/tuning/include)
+    target_link_libraries(fuzz_tune_args PRIVATE suspd_control)
+    target_link_options(fuzz_tune_args PRIVATE -fsanitize=fuzzer)
     add_executable(fuzz_recording fuzz_recording.cpp)
     target_link_libraries(fuzz_recording PRIVATE suspd_recording_read)
     target_link_options(fuzz_recording PRIVATE -fsanitize=fuzzer)
@@ -90,7 +95,7 @@ set(_fuzz_build ${CMAKE_BINARY_DIR}/fuzz-clang)
 # One build for both targets (a fixture), then each target replays its corpus and fuzzes.
 add_test(NAME fuzz_build COMMAND ${_fuzz_script} ${_fuzz_build} --build)
 set_tests_properties(fuzz_build PROPERTIES LABELS fuzz FIXTURES_SETUP suspd_fuzz_build TIMEOUT 1800)
-foreach(target fuzz_config_loader fuzz_overrides fuzz_protocol fuzz_recording)
+foreach(target fuzz_config_loader fuzz_overrides fuzz_protocol fuzz_recording fuzz_tune_args)
   add_test(NAME ${target} COMMAND ${_fuzz_script} ${_fuzz_build} ${target} ${SUSPD_FUZZ_SECONDS})
   set_tests_properties(${target} PROPERTIES LABELS fuzz FIXTURES_REQUIRED suspd_fuzz_build TIMEOUT 600)
 endforeach()

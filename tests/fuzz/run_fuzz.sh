@@ -20,7 +20,7 @@ mkdir -p "$1"
 build=$(cd "$1" && pwd)
 target=$2
 seconds=${3:-30}
-targets=(fuzz_config_loader fuzz_overrides fuzz_protocol fuzz_recording)
+targets=(fuzz_config_loader fuzz_overrides fuzz_protocol fuzz_recording fuzz_tune_args)
 cxx=${SUSPD_FUZZ_CXX:-clang++}
 
 build_targets() {

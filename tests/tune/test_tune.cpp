@@ -247,7 +247,7 @@ TEST_CASE("tune: a short tuning run meets its constraints on every case", "[tune
             return std::string(b);
         };
         so.sets = {{"duration", "3"}, {"sensors.level", "bench"}, {"plant.ms0", num(m)}, {"plant.mass_amp", "0"}};
-        if (t.nominal_design_model()) so.sets.push_back({"model.ms0", "30"});
+        so.sets.push_back({"model.ms0", "30"});  // the controller keeps the nominal mass, as tune does
         config::Scenario sc = config::load_scenario("paper-bump", so);
         const daemon::SimRunResult paper = daemon::run_scenario(sc, control::ControllerKind::SmcNdob, nullptr);
         sc.gains = r.gains;
