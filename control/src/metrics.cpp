@@ -35,10 +35,10 @@ void MetricsAccumulator::reset() noexcept {
 }
 
 void MetricsAccumulator::add(const MetricsSample& s) noexcept {
-    const bool finite = std::isfinite(s.acc) && std::isfinite(s.x1) &&
-                        std::isfinite(s.deflection) && std::isfinite(s.tire_force) &&
-                        std::isfinite(s.static_load) && s.static_load > 0.0;
-    if (!finite) {
+    // x - x is 0 for a finite x and NaN otherwise: one comparison for all five.
+    const double probe = ((s.acc - s.acc) + (s.x1 - s.x1)) + ((s.deflection - s.deflection) +
+                         (s.tire_force - s.tire_force)) + (s.static_load - s.static_load);
+    if (!(probe == 0.0 && s.static_load > 0.0)) {
         ++rejected_;  // counted, not accumulated; the ISO filter does not see it either
         return;
     }
@@ -53,16 +53,18 @@ void MetricsAccumulator::add(const MetricsSample& s) noexcept {
     peak_w_ = std::max(peak_w_, std::fabs(aw));
 
     // Running sum of aw^2 over the last round(fs) samples, ISO 2631-1 Eq. (4) (linear form).
-    win_sum_ += aw2 - ring_[head_];
-    ring_[head_] = aw2;
+    double* const ring = ring_.data();
+    const std::size_t len = ring_.size();
+    win_sum_ += aw2 - ring[head_];
+    ring[head_] = aw2;
     fresh_ += aw2;
-    if (++head_ == ring_.size()) {
+    if (++head_ == len) {
         head_ = 0;
         win_sum_ = fresh_;  // the ring holds exactly what fresh_ summed: no drift carried on
         fresh_ = 0.0;
     }
     // Only whole windows count: a partial one would be an RMS over less than 1 s.
-    if (static_cast<std::size_t>(n_) >= ring_.size()) win_max_ = std::max(win_max_, win_sum_);
+    if (static_cast<std::size_t>(n_) >= len) win_max_ = std::max(win_max_, win_sum_);
 
     peak_.peak_acc = std::max(peak_.peak_acc, std::fabs(s.acc));
     peak_.peak_x1 = std::max(peak_.peak_x1, std::fabs(s.x1));

@@ -79,6 +79,8 @@ Plant::Node Plant::make_node(double uv, double zr, Phase m, Phase d) const noexc
     n.Fu = Aas_kin_ * (uv - p_.u0);    // Eqs. (8)-(9) about the bias: Fu = Aas kin (u - u0)
     // The mass change as inertia only (the paper), or also as weight.
     n.weight = p_.mass_weight ? (n.ms - p_.ms0) * p_.g : 0.0;
+    n.K0 = p_.ks + n.P * air_.dAe_da();
+    n.Fnet = n.Fu - n.weight;
     return n;
 }
 
@@ -91,6 +93,15 @@ void Plant::set_rotations(double h) noexcept {
 }
 
 namespace {
+// Eqs. (3), (6): Fs = (ks + P dAe/da + G vf) a + cs (x2 - x4), G = gas_stiffness_per_vf(a),
+// with vf = f r (r = 1 when vf is known outright): grouped so that r, the input on the
+// critical path of an RK4 stage, comes in last. The stages and settle() share it, so that
+// settle()'s derivative is a stage's to the bit.
+__attribute__((always_inline)) inline double spring_force(double K0, double a, double cs, double dv, double Gaf,
+                                                          double r) noexcept {
+    return (K0 * a + cs * dv) + Gaf * r;
+}
+
 // sin, cos of w t + phase, evaluated (the re-anchoring of a road's sine).
 template <class P>
 P road_phase(const RoadSine& r, double t) noexcept {
@@ -106,25 +117,27 @@ void Plant::bind_road(const Road& road) noexcept {
     for (std::size_t i = 0; i < road_n_; ++i) road_ph_[i] = road_phase<Phase>(road_sine_[i], t_);
 }
 
-double Plant::road_zr(const Road& road, double t, const Phase* ph) const noexcept {
-    // zr = base(t) + sum_i A_i sin(w_i t + phi_i), summed in the order the roads' zr() sum.
-    double sum = road_sine_[0].amplitude * ph[0].s;
-    for (std::size_t i = 1; i < road_n_; ++i) sum += road_sine_[i].amplitude * ph[i].s;
-    return road.base(t) + sum;
-}
-
-void Plant::settle(const Node& n, const std::array<double, 4>& y, bool exact) noexcept {
+// Inlined into step() (its one hot caller): the call and the reloads of everything it reads
+// were ~15 % of its cost.
+__attribute__((always_inline)) inline void Plant::settle(const Node& n, const std::array<double, 4>& y,
+                                                         bool exact) noexcept {
     const double a = y[0] - y[2];
     // The new anchor by the series about the old one (exact to rounding) but every
     // kAnchorSteps steps exactly, so rounding cannot accumulate: exp and log are the
     // dominant cost of a step otherwise.
-    anchor_.f = exact ? air_.volume_factor(a) : air_.volume_factor_near(a, anchor_.inv_V, anchor_.f);
+    const double da = a - anchor_.a;
+    const double d = da * (anchor_.alpha + anchor_.beta * da);  // V(a)/V(a_anchor) - 1
+    anchor_.f = exact || !AirSpring::series_applies(d) ? air_.volume_factor(a)
+                                                       : anchor_.f * AirSpring::volume_ratio_poly(anchor_.e, da);
     anchor_.a = a;
-    anchor_.inv_V = 1.0 / air_.V(a);
+    const double inv_V = 1.0 / air_.V(a);
+    anchor_.alpha = air_.Ae(a) * inv_V;
+    anchor_.beta = 0.5 * air_.dAe_da() * inv_V;
+    air_.volume_ratio_coefficients(anchor_.alpha, anchor_.beta, anchor_.e);
     const double ka = n.P * air_.dAe_da() + air_.gas_stiffness(a, anchor_.f);  // Eq. (6)
-    const double Fs = (p_.ks + ka) * a + p_.cs * (y[1] - y[3]);                // Eq. (3)
+    const double Fs = spring_force(n.K0, a, p_.cs, y[1] - y[3], air_.gas_stiffness_per_vf(a) * a * anchor_.f, 1.0);
     const double Ft_free = p_.kt * (y[2] - n.zr);                              // Eq. (4)
-    out_.acc = (-Fs + n.Fu - n.weight) * n.inv_ms;                             // Eq. (1)
+    out_.acc = (n.Fnet - Fs) * n.inv_ms;                                       // Eq. (1)
     out_.Fs = Fs;
     out_.Fu = n.Fu;
     out_.Ft = std::min(Ft_free, Ft_max_);  // Eq. (5) with lift-off (MODEL.md §2)
@@ -137,12 +150,15 @@ void Plant::settle(const Node& n, const std::array<double, 4>& y, bool exact) no
     out_.liftoff = Ft_free >= Ft_max_;
     // The derivative here, as step()'s stage function would find it at this node and state
     // (the same expressions, so the same bits): the next step's k1 if its node is this one.
-    end_rates_ = {y[1] + n.d1, out_.acc, y[3], (Fs - out_.Ft - n.Fu) * inv_mu_};
+    end_rates_ = {y[1] + n.d1, out_.acc, y[3], (Fs - (out_.Ft + n.Fu)) * inv_mu_};
 }
 
 namespace {
-// The first state of a step's result that is not finite (its name), or nullptr.
+// The first state of a step's result that is not finite (its name), or nullptr. x - x is 0
+// for a finite x and NaN otherwise, so one comparison clears the common case.
 const char* first_nonfinite(const Rk4State<4>& y, double uv) noexcept {
+    const double probe = ((y[0] - y[0]) + (y[1] - y[1])) + ((y[2] - y[2]) + (y[3] - y[3])) + (uv - uv);
+    if (probe == 0.0) return nullptr;
     if (!std::isfinite(y[0])) return "x1";
     if (!std::isfinite(y[1])) return "x2";
     if (!std::isfinite(y[2])) return "x3";
@@ -190,7 +206,7 @@ bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
     // The road at t + h/2 and t + h: its sinusoids by rotation like pm_/pd_ (exact on the
     // same steps), its base evaluated; or zr() if it has no (or too many) sinusoids.
     if (!same_road) bind_road(road);
-    std::array<Phase, kMaxRoadSines> road_m{}, road_e{};
+    std::array<Phase, kMaxRoadSines> road_e;  // Phase's initialisers: all of it is defined
     double zrm, zr1;
     if (road_n_ > 0) {
         if (h != road_rot_h_) {
@@ -200,19 +216,27 @@ bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
                 road_full_[i] = exact_phase<Phase>(road_sine_[i].omega, h);
             }
         }
+        // zr = base(t) + sum_i A_i sin(w_i t + phi_i), summed in the order the roads' zr() sum
+        // (0 + x is x); at t + h/2 only the sine of the rotated phase is needed.
+        double sum_m = 0.0, sum_e = 0.0;
         for (std::size_t i = 0; i < road_n_; ++i) {
-            road_m[i] = rotate(road_ph_[i], road_half_[i]);
-            road_e[i] = exact ? road_phase<Phase>(road_sine_[i], t1) : rotate(road_ph_[i], road_full_[i]);
+            const Phase p = road_ph_[i];
+            const double A = road_sine_[i].amplitude;
+            sum_m += A * (p.s * road_half_[i].c + p.c * road_half_[i].s);  // rotate(p, half).s
+            road_e[i] = exact ? road_phase<Phase>(road_sine_[i], t1) : rotate(p, road_full_[i]);
+            sum_e += A * road_e[i].s;
         }
-        zrm = road_zr(road, tm, road_m.data());
-        zr1 = road_zr(road, t1, road_e.data());
+        zrm = road.base(tm) + sum_m;
+        zr1 = road.base(t1) + sum_e;
     } else {
         zrm = road.zr(tm);
         zr1 = road.zr(t1);
     }
-    const Node nodes[3] = {reuse_start ? Node{} : make_node(uv_s, zr0, pm_, pd_),
-                           make_node(uv_m, zrm, rotate(pm_, rm_half_), rotate(pd_, rd_half_)),
-                           make_node(uv_e, zr1, pm_e, pd_e)};
+    // nodes[0] is read only by the k1 evaluation, which reuse_start skips.
+    Node nodes[3];
+    if (!reuse_start) nodes[0] = make_node(uv_s, zr0, pm_, pd_);
+    nodes[1] = make_node(uv_m, zrm, rotate(pm_, rm_half_), rotate(pd_, rd_half_));
+    nodes[2] = make_node(uv_e, zr1, pm_e, pd_e);
 
     // The stage derivative, Eqs. (1)-(6), (12); a = x1 - x3. Everything it reads is copied
     // into the closure (one pointer away, not two), and it is inlined into the four stages
@@ -221,20 +245,24 @@ bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
         const Node* nodes;
         const AirSpring* air;
         VolumeAnchor an;
-        double c, ks, cs, kt, inv_mu, Ft_max;
+        double cs, kt, inv_mu, Ft_max;
     };
-    const Stage st{nodes, &air_, anchor_, air_.dAe_da(), p_.ks, p_.cs, p_.kt, inv_mu_, Ft_max_};
+    const Stage st{nodes, &air_, anchor_, p_.cs, p_.kt, inv_mu_, Ft_max_};
     auto rates = [st](Rk4Node node, double, const Rk4State<4>& y) noexcept __attribute__((always_inline)) -> Rk4State<4> {
         const Node& n = st.nodes[static_cast<int>(node)];
         const double a = y[0] - y[2];
-        const double vf = a == st.an.a ? st.an.f : st.air->volume_factor_near(a, st.an.inv_V, st.an.f);
-        const double ka = n.P * st.c + st.air->gas_stiffness(a, vf);    // Eq. (6)
-        const double Fs = (st.ks + ka) * a + st.cs * (y[1] - y[3]);      // Eq. (3) (+ optional damper)
-        const double Ft = std::min(st.kt * (y[2] - n.zr), st.Ft_max);    // Eqs. (4)-(5), lift-off as MODEL.md §2
-        return {y[1] + n.d1,                          // Eq. (12): x1' = x2 + d1
-                (-Fs + n.Fu - n.weight) * n.inv_ms,   // Eq. (1)
-                y[3],                                 // x3' = x4
-                (Fs - Ft - n.Fu) * st.inv_mu};        // Eq. (2)
+        const double da = a - st.an.a;
+        const double d = da * (st.an.alpha + st.an.beta * da);  // V(a)/V(a_anchor) - 1
+        const double Ga = st.air->gas_stiffness_per_vf(a) * a;
+        const double Fs = AirSpring::series_applies(d)
+                              ? spring_force(n.K0, a, st.cs, y[1] - y[3], Ga * st.an.f,
+                                             AirSpring::volume_ratio_poly(st.an.e, da))
+                              : spring_force(n.K0, a, st.cs, y[1] - y[3], Ga, st.air->volume_factor(a));
+        const double Ft = std::min(st.kt * (y[2] - n.zr), st.Ft_max);  // Eqs. (4)-(5), lift-off as MODEL.md §2
+        return {y[1] + n.d1,                    // Eq. (12): x1' = x2 + d1
+                (n.Fnet - Fs) * n.inv_ms,       // Eq. (1)
+                y[3],                           // x3' = x4
+                (Fs - (Ft + n.Fu)) * st.inv_mu};  // Eq. (2)
     };
     const Rk4State<4> y0{s_.x1, s_.x2, s_.x3, s_.x4};
     // One call site, so that the stages stay inlined.
@@ -257,7 +285,7 @@ bool Plant::step(double u_cmd, double h, const Road& road) noexcept {
     since_anchor_ = exact ? 0 : since_anchor_ + 1;
     last_road_ = &road;
     last_zr_ = zr1;
-    for (std::size_t i = 0; i < road_n_; ++i) road_ph_[i] = road_e[i];
+    road_ph_ = road_e;  // the whole (fixed-size) array: cheaper than a road_n_-long memcpy call
     settle(nodes[2], y, exact);  // the outputs at the end of the step (finite: finite state and inputs)
     end_valid_ = true;
     end_uv_ = uv_e;

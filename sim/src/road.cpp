@@ -45,16 +45,18 @@ public:
     double base(double t) const noexcept override {
         // Eq. (48): a bump (3.5..6.5 s) and a dip (8.5..11.5 s) of 0.0999 m at scale 1, C1 at the joints.
         double z = 0.0;
-        if (t >= 3.5 && t < 5.0) {
+        // Flat outside the bump and the dip (most of a run): settled by the first comparisons.
+        if (!(t >= 3.5 && t < 11.5) || (t >= 6.5 && t < 8.5)) return z * scale_;
+        if (t < 5.0) {
             const double s = t - 3.5;
             z = (-0.0592 * s + 0.1332) * s * s;
-        } else if (t >= 5.0 && t < 6.5) {
+        } else if (t < 6.5) {
             const double s = t - 6.5;
             z = (0.0592 * s + 0.1332) * s * s;
-        } else if (t >= 8.5 && t < 10.0) {
+        } else if (t < 10.0) {
             const double s = t - 8.5;
             z = (0.0592 * s - 0.1332) * s * s;
-        } else if (t >= 10.0 && t < 11.5) {
+        } else {
             const double s = t - 11.5;
             z = (-0.0592 * s - 0.1332) * s * s;
         }

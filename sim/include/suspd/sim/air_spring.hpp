@@ -37,6 +37,11 @@ public:
         const double A = Ae(a);
         return k_gas0_ * A * A * vf;
     }
+    // gas_stiffness(a, vf) / vf = (gamma P0/V0) Ae(a)^2: the part known before vf is.
+    double gas_stiffness_per_vf(double a) const noexcept {
+        const double A = Ae(a);
+        return k_gas0_ * A * A;
+    }
     double volume_factor(double a) const noexcept;
     // volume_factor(a) from f_ref = volume_factor(a_ref) and inv_V_ref = 1/V(a_ref) at a nearby
     // a_ref, without exp/log: (V_ref/V)^(gamma+1) = (1 + d)^-(gamma+1), d = V/V_ref - 1, by its
@@ -44,14 +49,37 @@ public:
     // relative: exact to rounding), else evaluated directly. The plant's RK4 stages lie this close to their start.
     double volume_factor_near(double a, double inv_V_ref, double f_ref) const noexcept {
         const double d = V(a) * inv_V_ref - 1.0;
-        if (!(d < 1.0e-3 && d > -1.0e-3)) return volume_factor(a);
+        if (!series_applies(d)) return volume_factor(a);
+        return f_ref * volume_ratio_series(d);
+    }
+    // Where volume_ratio_series() is exact to rounding.
+    static bool series_applies(double d) noexcept { return d < 1.0e-3 && d > -1.0e-3; }
+    // (1 + d)^-(gamma+1) by the binomial series to d^5, for series_applies(d); 1 at d = 0.
+    double volume_ratio_series(double d) const noexcept {
         // Estrin's scheme: a shorter dependency chain than Horner (this sits on the RK4 stages'
         // critical path).
         const double d2 = d * d;
         const double lo = 1.0 + d * bin_[1];
         const double mid = bin_[2] + d * bin_[3];
         const double hi = bin_[4] + d * bin_[5];
-        return f_ref * (lo + d2 * (mid + d2 * hi));
+        return lo + d2 * (mid + d2 * hi);
+    }
+    // The same series as a polynomial in da, for d = da (alpha + beta da) (V(a_ref + da)/V(a_ref)
+    // - 1, with alpha = Ae(a_ref)/V(a_ref), beta = (dAe/da)/(2 V(a_ref))): e[k] = the da^k
+    // coefficient of sum_j bin_j d^j to da^5 (the dropped terms are O(d^6), as above). Used
+    // while series_applies(d): d need not be on the critical path then.
+    void volume_ratio_coefficients(double alpha, double beta, double (&e)[6]) const noexcept {
+        const double a2 = alpha * alpha, a3 = a2 * alpha;
+        e[0] = 1.0;
+        e[1] = bin_[1] * alpha;
+        e[2] = bin_[1] * beta + bin_[2] * a2;
+        e[3] = 2.0 * bin_[2] * alpha * beta + bin_[3] * a3;
+        e[4] = bin_[2] * beta * beta + 3.0 * bin_[3] * a2 * beta + bin_[4] * a2 * a2;
+        e[5] = 3.0 * bin_[3] * alpha * beta * beta + 4.0 * bin_[4] * a3 * beta + bin_[5] * a3 * a2;
+    }
+    static double volume_ratio_poly(const double (&e)[6], double da) noexcept {
+        const double x2 = da * da;  // Estrin's scheme, as volume_ratio_series
+        return (e[0] + da * e[1]) + x2 * ((e[2] + da * e[3]) + x2 * (e[4] + da * e[5]));
     }
     const AirSpringParams& params() const noexcept { return p_; }
 

@@ -67,7 +67,7 @@ struct PlantOutputs {
 // equilibrium at ms0) the contact force is (ms0 + mu) g - kt (zu - zr), and a weight change
 // moves zu instead (with (ms(t) + mu) g as the bound, a light chassis would "lift off" while
 // the tire still carries it).
-// Cost: about 600 instructions per step, almost all of it arithmetic: the sines of ms(t),
+// Cost: about 85 ns per step (bench/bench_sim.cpp), almost all of it arithmetic: the sines of ms(t),
 // d1(t) and of a road made of a base plus a few sinusoids (Road::sines()) advance by rotation
 // and the air spring's exp/log by a series, all re-anchored exactly every kAnchorSteps steps;
 // the derivative at the start of a step is the one settle() found at the end of the last
@@ -108,19 +108,22 @@ private:
     // Time-dependent inputs at one RK4 node (t, t + h/2, t + h).
     struct Node {
         double ms, inv_ms, d1, zr, P, Fu, weight;
+        double K0;    // N/m, ks + P dAe/da: the spring rate without the gas term, Eqs. (3), (6)
+        double Fnet;  // N, Fu - weight: the sprung mass's forces other than Fs, Eq. (1)
     };
-    // The air spring's volume factor (V0/V(a))^(gamma+1) evaluated exactly at a, and 1/V(a):
-    // the RK4 stages of a step get theirs by the series about it (AirSpring::volume_factor_near).
+    // The air spring's volume factor f = (V0/V(a))^(gamma+1) at a, and alpha = Ae(a)/V(a),
+    // beta = (dAe/da)/(2 V(a)): the RK4 stages of a step get theirs by the series about it
+    // (AirSpring::volume_ratio_series of d = V(a')/V(a) - 1 = da (alpha + beta da), da = a' - a,
+    // exact as V is quadratic in a, Eq. (6)).
     struct VolumeAnchor {
-        double a = 0.0, f = 1.0, inv_V = 0.0;
+        double a = 0.0, f = 1.0, alpha = 0.0, beta = 0.0;
+        double e[6] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};  // AirSpring::volume_ratio_coefficients
     };
     Node make_node(double uv, double zr, Phase m, Phase d) const noexcept;
     void set_rotations(double h) noexcept;
     // Takes the road's sinusoids (Road::sines()) if there are at most kMaxRoadSines, with
     // their phases exactly at t_; else the road is evaluated by zr() at every node.
     void bind_road(const Road& road) noexcept;
-    // zr at a node from the road's base and the rotated sines' phases ph.
-    double road_zr(const Road& road, double t, const Phase* ph) const noexcept;
     // Moves the volume anchor to the state y (exactly, or by the series from the old one) and
     // sets the outputs there, at node n.
     void settle(const Node& n, const std::array<double, 4>& y, bool exact) noexcept;
