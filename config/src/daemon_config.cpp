@@ -44,10 +44,7 @@ void read_loop_and_model(Reader& top, DaemonConfig& c) {
     loop.finish();
 
     Reader model = top.section("model");
-    c.model.ms0 = model.number("ms0", c.model.ms0, Range::above(0), "kg");
-    c.model.ks = model.number("ks", c.model.ks, Range::at_least(0), "N/m");
-    c.model.Aas = model.number("Aas", c.model.Aas, Range::above(0), "m^2");
-    c.model.kin = model.number("kin", c.model.kin, Range::above(0), "Pa/V");
+    detail::read_design_model(model, c.model);
     model.finish();
 }
 

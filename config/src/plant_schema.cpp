@@ -29,6 +29,13 @@ void read_plant(Reader& r, sim::PlantParams& p) {
     a.finish();
 }
 
+void read_design_model(Reader& r, control::DesignModel& m) {
+    m.ms0 = r.number("ms0", m.ms0, Range::above(0), "kg");
+    m.ks = r.number("ks", m.ks, Range::at_least(0), "N/m");
+    m.Aas = r.number("Aas", m.Aas, Range::above(0), "m^2");
+    m.kin = r.number("kin", m.kin, Range::above(0), "Pa/V");
+}
+
 void read_sensors(Reader& r, std::string& level, sim::SensorParams& s) {
     level = r.choice("level", level, {"ideal", "bench", "stress"});
     sim::SensorLevel lv{};

@@ -183,10 +183,7 @@ Scenario load(const std::string& name_or_file, const ScenarioOptions& opt) {
     // Eqs. (16)-(18): the design model, by default the plant's nominal values.
     sc.model = design_model(sc.plant);
     Reader model = top.section("model");
-    sc.model.ms0 = model.number("ms0", sc.model.ms0, Range::above(0), "kg");
-    sc.model.ks = model.number("ks", sc.model.ks, Range::at_least(0), "N/m");
-    sc.model.Aas = model.number("Aas", sc.model.Aas, Range::above(0), "m^2");
-    sc.model.kin = model.number("kin", sc.model.kin, Range::above(0), "Pa/V");
+    detail::read_design_model(model, sc.model);
     model.finish();
 
     Reader gains = top.section("gains", gains_src);

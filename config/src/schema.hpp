@@ -13,6 +13,8 @@ void read_gains(Reader& r, control::Gains& g);
 YAML::Node gains_tree(const control::Gains& g);
 void read_estimator(Reader& r, control::EstimatorParams& e);
 void read_plant(Reader& r, sim::PlantParams& p);
+// `model:` (ms0, ks, Aas, kin), the controller's design model of Eqs. (16)-(18), onto `m`.
+void read_design_model(Reader& r, control::DesignModel& m);
 // `level` first (ideal | bench | stress), then per-value overrides.
 void read_sensors(Reader& r, std::string& level, sim::SensorParams& s);
 void read_road(Reader& r, RoadSpec& road, const std::string& base_dir);
