@@ -63,5 +63,8 @@ TEST_CASE("plant: the road's sines by rotation stay on zr() over a whole scenari
         REQUIRE(plant.step(p.u0 + 0.5 * std::sin(i * 1e-3), 1e-4, *road));
         worst = std::max(worst, std::fabs(plant.outputs().zr - road->zr(plant.time())));
     }
-    CHECK(worst < 1e-15);  // m, on a road of 0.02 m
+    // m, on a road of 0.02 m: rounding only (a few hundred ulps: the optimiser's level changes
+    // the order of the sums), where a wrong rotation would be off by micrometres at once.
+    INFO("worst " << worst);
+    CHECK(worst < 1e-13);
 }
