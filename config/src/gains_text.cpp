@@ -8,16 +8,18 @@
 
 namespace suspd::config {
 
+std::string number_text(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
 std::string gain_text(const control::GainField& f, double v) {
     char value[32];
     switch (f.type) {
-        case control::GainType::Number: {
-            // Shortest round-trip form: the recording's gain-change event is what replay
-            // applies, so it must give back this exact double ("15", "0.35", "1e-05").
-            const auto r = std::to_chars(value, value + sizeof value - 1, v);
-            *r.ptr = '\0';
-            break;
-        }
+        case control::GainType::Number:
+            // The recording's gain-change event is what replay applies: the exact double.
+            return std::string(f.key) + '=' + number_text(v);
         case control::GainType::Flag: std::snprintf(value, sizeof value, "%s", v != 0.0 ? "true" : "false"); break;
         case control::GainType::Choice:
             std::snprintf(value, sizeof value, "%s", f.choices[static_cast<std::size_t>(v)]);

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "comment_text.hpp"
+#include "suspd/config/gains_text.hpp"
 #include "schema.hpp"
 #include "suspd/config/plant_table.hpp"
 
@@ -14,11 +15,6 @@ namespace {
 using detail::Range;
 using detail::Reader;
 
-std::string number_text(double v) {
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
-    return std::string(buf, r.ptr);
-}
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "schema.hpp"
+#include "suspd/config/gains_text.hpp"
 #include "suspd/config/plant_file.hpp"
 #include "suspd/config/plant_table.hpp"
 
@@ -104,9 +105,7 @@ void merge_plant(YAML::Node& root, const PlantValues& v, bool keep_present) {
         const std::string leaf(nested ? k.substr(4) : k);
         const YAML::Node& existing = parent;
         if (keep_present && existing[leaf]) continue;
-        char buf[32];
-        const auto r = std::to_chars(buf, buf + sizeof buf, value);
-        parent[leaf] = std::string(buf, r.ptr);
+        parent[leaf] = number_text(value);
     }
 }
 

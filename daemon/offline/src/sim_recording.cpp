@@ -6,6 +6,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "suspd/config/gains_text.hpp"
 #include "suspd/config/plant_table.hpp"
 #include "suspd/config/sim_bench.hpp"
 #include "suspd/offline/replay.hpp"
@@ -40,9 +41,7 @@ std::string sim_recording_header(const config::Scenario& sc, control::Controller
     // The plant in force, exactly: a plant file (--plant, the scenario's plant_file:) is not in
     // the scenario's text, and replay drops the scenario's plant_file: key.
     for (const config::PlantField& f : config::plant_fields()) {
-        char buf[32];
-        const auto r = std::to_chars(buf, buf + sizeof buf, f.get(sc.plant));
-        s.push_back("plant." + std::string(f.key) + "=" + std::string(buf, r.ptr));
+        s.push_back("plant." + std::string(f.key) + "=" + config::number_text(f.get(sc.plant)));
     }
     // The gains in force last, exactly (a --gains file is not in the scenario's text).
     const nlohmann::json gains = gains_json(sc.gains);

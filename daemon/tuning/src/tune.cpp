@@ -12,6 +12,7 @@
 #include <thread>
 #include <utility>
 
+#include "suspd/config/gains_text.hpp"
 #include "suspd/control/gain_table.hpp"
 #include "suspd/offline/sim_run.hpp"
 
@@ -22,12 +23,6 @@ namespace {
 // What a case scores when its run failed (a non-finite plant, a supervisor fault) or the
 // gains are unusable: a hundred times passive, far above anything real, still finite.
 constexpr double kFailedCase = 100.0;
-
-std::string number_text(double v) {
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-}
 
 std::string mass_label(const std::optional<double>& m) {
     if (!m) return "as file";
@@ -149,9 +144,9 @@ struct Tuner::Impl {
                                const std::optional<double>& m) {
         config::ScenarioOptions so = base_options();
         if (!m) return config::load_scenario(name, so);
-        so.sets.push_back({"plant.ms0", number_text(*m)});
+        so.sets.push_back({"plant.ms0", config::number_text(*m)});
         so.sets.push_back({"plant.mass_amp", "0"});
-        so.sets.push_back({"model.ms0", number_text(base.model.ms0)});  // Eqs. (16)-(18) keep the nominal
+        so.sets.push_back({"model.ms0", config::number_text(base.model.ms0)});  // Eqs. (16)-(18) keep the nominal
         return config::load_scenario(name, so);
     }
 
@@ -276,7 +271,7 @@ Tuner::Tuner(TuneOptions options) : impl_(std::make_unique<Impl>()) {
                 std::snprintf(range, sizeof range, "%s%g, %g%s", f->lo_open ? "(" : "[", f->lo, f->hi,
                               f->hi_open ? ")" : "]");
                 if (!control::gain_value_ok(*f, b.lo) || !control::gain_value_ok(*f, b.hi))
-                    throw TuneError("--bounds " + b.key + "=" + number_text(b.lo) + ":" + number_text(b.hi) +
+                    throw TuneError("--bounds " + b.key + "=" + config::number_text(b.lo) + ":" + config::number_text(b.hi) +
                                     ": outside the gain table's " + range + " " + f->unit);
                 v.lo = b.lo;
                 v.hi = b.hi;
@@ -285,8 +280,8 @@ Tuner::Tuner(TuneOptions options) : impl_(std::make_unique<Impl>()) {
             const double s = f->get(I.start);
             v.start = std::clamp(s, v.lo, v.hi);
             if (v.start != s)
-                I.warnings.push_back(std::string("the start's ") + f->key + " = " + number_text(s) +
-                                     " is outside the search range; starting from " + number_text(v.start));
+                I.warnings.push_back(std::string("the start's ") + f->key + " = " + config::number_text(s) +
+                                     " is outside the search range; starting from " + config::number_text(v.start));
             I.vars.push_back(v);
         }
 

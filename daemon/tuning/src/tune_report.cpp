@@ -39,12 +39,6 @@ std::string fmt(const char* f, double v) {
     return buf;
 }
 
-std::string shortest(double v) {
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-}
-
 // "%+.1f%%" of b against a, "-" when a is 0.
 std::string change(double a, double b, int width) {
     char buf[64];
@@ -65,7 +59,7 @@ std::string objective_text(const TuneOptions& o) {
 std::string masses_text(const TuneOptions& o) {
     if (o.masses.empty()) return "each scenario's ms0 - mass_amp, ms0, ms0 + mass_amp (constant)";
     std::string s;
-    for (const auto& m : o.masses) s += (s.empty() ? "" : ", ") + (m ? shortest(*m) + " kg" : std::string("as file"));
+    for (const auto& m : o.masses) s += (s.empty() ? "" : ", ") + (m ? config::number_text(*m) + " kg" : std::string("as file"));
     return s;
 }
 
@@ -237,7 +231,7 @@ std::string gains_comment(const Tuner& tuner, const TuneResult& r, const std::st
     s += "constraints: " + constraints_text(o) + "\n";
     std::string params;
     for (const Variable& v : tuner.variables())
-        params += (params.empty() ? "" : ", ") + v.name + " in [" + shortest(v.lo) + ", " + shortest(v.hi) + "]" +
+        params += (params.empty() ? "" : ", ") + v.name + " in [" + config::number_text(v.lo) + ", " + config::number_text(v.hi) + "]" +
                   (v.log ? " log" : "");
     s += "params: " + params + "\n";
     s += "budget: " + std::to_string(r.budget) + " gain sets, " + std::to_string(r.evaluations) + " evaluated (" +

@@ -16,6 +16,9 @@ std::string gains_summary(const control::Gains& g);
 std::string gains_change_text(const control::Gains& from, const control::Gains& to);
 // One field as "key=value", formatted as above.
 std::string gain_text(const control::GainField& f, double value);
+// A double in its shortest round-trip form ("15", "0.35", "1e-05"): what every file or
+// event text suspd writes uses, so reading it back gives the exact double.
+std::string number_text(double v);
 
 }  // namespace suspd::config
 
