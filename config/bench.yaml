@@ -40,6 +40,21 @@ channels:
     bias: 5.0                   # V, u0: 3 bar at equilibrium
     safe: 5.0                   # V, held on every exit path (the passive state)
     slew: 0.0                   # V/s, 0 for none
+  road_servo:                   # the road plate's servo drive on AO 1 (the paper's Section 5); it
+                                # closes its own position loop, +-10 V over its stroke. Moved only
+                                # by an experiment; the values are set from the drive's parameters.
+    enabled: true
+    channel: 1
+    range: 0                    # +-10 V
+    volts_per_m: 100.0          # V/m of commanded position (the drive's input scale)
+    offset: 0.0                 # V at the plate's rest position
+    stroke: 0.04                # m, |command| never exceeds it: 4 V at 100 V/m
+    max_velocity: 0.2           # m/s
+    max_acceleration: 3.0       # m/s^2
+    ramp: 2.0                   # s, from rest into a road profile and back out
+    max_following_error: 0.005  # m, the road encoder this far from the command ...
+    following_error_s: 0.1      # s, ... this long is a FAULT (a stalled or unpowered drive)
+    lag_s: 0.025                # s, the drive's lag behind a moving command (2 zeta/wn): allowed on top
   zero_samples: 500
 loop:
   rate: 1000                    # Hz

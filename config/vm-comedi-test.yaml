@@ -8,6 +8,9 @@
 # (The valve belongs on AO 4 with the accelerometer on AI 3, but the config schema refuses AO
 # channels above 3, the 6229's count, whatever the card: see config/src/daemon_config.cpp.)
 # comedi_test has 8 single-ended AI: aref ground (differential pairs need AI n+8).
+# The road servo stays disabled: bench_emulator writes its sensor signals to comedi_test's AO
+# channels, AO 1 (the servo's channel on the bench) among them. This file does not extend
+# bench.yaml, so it says so itself rather than rely on the default.
 daq:
   backend: comedi
   device: /dev/comedi0
@@ -49,6 +52,8 @@ channels:
     bias: 5.0                   # V, u0 (the emulator's plant has u0 = 5 V)
     safe: 5.0                   # V, held on every exit path (the test reads it back)
     slew: 0.0
+  road_servo:
+    enabled: false              # see the header: AO 1 carries the emulated wheel position
   # The emulator holds its bench at rest until suspd has zeroed and armed, so few samples do.
   zero_samples: 20
 loop:

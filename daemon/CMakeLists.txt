@@ -22,13 +22,13 @@ suspd_room(recording DEPS suspd_realtime nlohmann_json::nlohmann_json Threads::T
 suspd_room(protocol DEPS nlohmann_json::nlohmann_json)
 suspd_room(service DEPS suspd_realtime suspd_recording suspd_protocol suspd_config suspd_drivers
   spdlog::spdlog Threads::Threads)
-suspd_room(offline DEPS suspd_realtime suspd_recording suspd_config suspd_sim yaml-cpp)
+suspd_room(offline DEPS suspd_realtime suspd_recording suspd_service suspd_config suspd_sim yaml-cpp)
 suspd_room(tuning DEPS suspd_offline suspd_recording suspd_config suspd_sim PkgConfig::NLOPT Threads::Threads)
 
 add_executable(suspd commands/main.cpp commands/run_command.cpp commands/sim_command.cpp
   commands/safe_output_command.cpp commands/recording_command.cpp commands/replay_command.cpp
   commands/report_command.cpp commands/export_command.cpp commands/identify_command.cpp
-  commands/tune_command.cpp)
+  commands/tune_command.cpp commands/experiment_command.cpp)
 target_link_libraries(suspd PRIVATE suspd_service suspd_offline suspd_tuning CLI11::CLI11)
 add_executable(suspctl commands/suspctl.cpp)
 target_link_libraries(suspctl PRIVATE suspd_protocol suspd_control CLI11::CLI11)

@@ -2,9 +2,11 @@
 (a) sprung-mass acceleration, (b) sprung-mass deflection x1, (c) RSD, (d) RTF,
 (e) road profile, (f) control input (valve voltage), the traces overlaid.
 
-`suspd report REC... --png FILE` runs it on a manifest it writes (JSON: "title" and
-"traces", each {"label", "controller", "csv"}; CSV columns t,acc,x1,rsd,rtf,zr,u, a NaN
-column where the recording has no such channel):
+`suspd report REC... --png FILE` (and `--save`) runs it on a manifest it writes (JSON:
+"title", "traces", each {"label", "controller", "csv"}, and optionally "time_from", what
+the time axis counts from, and "colour_by": "controller", one colour per controller, as
+for an experiment's overlay; CSV columns t,acc,x1,rsd,rtf,zr,u, a NaN column where the
+recording has no such channel):
 
     python3 report_figure.py MANIFEST.json -o FIGURE.png
 
@@ -84,13 +86,21 @@ def main():
         base = a.manifest.parent
         runs = []
         colours = plt.rcParams["axes.prop_cycle"].by_key().get("color", ["k"])
+        by_controller = man.get("colour_by") == "controller"
         for i, tr in enumerate(man["traces"]):
-            ls = LINESTYLE.get(tr.get("controller"), "-.")
-            runs.append((tr["label"], load(base / tr["csv"]), colours[i % len(colours)], ls))
+            controller = tr.get("controller")
+            colour, ls = colours[i % len(colours)], LINESTYLE.get(controller, "-.")
+            if by_controller and controller in STYLE:
+                colour, ls = STYLE[controller]
+            label = str(tr["label"])
+            if controller and controller not in label:
+                label = f"{controller}: {label}"  # the legend always says the controller
+            runs.append((label, load(base / tr["csv"]), colour, ls))
     except (OSError, ValueError, KeyError, TypeError) as e:
         sys.stderr.write(f"report_figure: {a.manifest}: {e}\n")
         sys.exit(2)
-    title = man.get("title", "suspd report") + " (time from each segment's start)"
+    time_from = man.get("time_from", "each segment's start")
+    title = f"{man.get('title', 'suspd report')} (time from {time_from})"
     try:
         draw(runs, a.output, title)
     except OSError as e:

@@ -25,9 +25,10 @@ endif()
 # Configuration users edit: every file installed here is a dpkg conffile (see conffiles below),
 # so the list is the same glob for both.
 file(GLOB SUSPD_GAIN_FILES CONFIGURE_DEPENDS ${top}/config/gains/*.yaml)
-install(FILES ${top}/config/bench.yaml DESTINATION ${SUSPD_ETCDIR})
+install(FILES ${top}/config/bench.yaml ${top}/config/sim.yaml DESTINATION ${SUSPD_ETCDIR})
 install(FILES ${SUSPD_GAIN_FILES} DESTINATION ${SUSPD_ETCDIR}/gains)
 install(DIRECTORY ${top}/config/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/suspd)
+install(DIRECTORY ${top}/config/experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/suspd)
 # `suspd report --png` runs it with python3 (matplotlib), from share/suspd beside the binary.
 install(FILES ${top}/sim/report_figure.py DESTINATION ${CMAKE_INSTALL_DATADIR}/suspd)
 
@@ -68,7 +69,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/latency/suspd DESTINATION ${latency_di
 
 # ---- The Debian package -------------------------------------------------------------------
 # conffiles: CPack marks nothing under /etc by itself.
-set(conffiles "${SUSPD_ETCDIR}/bench.yaml\n")
+set(conffiles "${SUSPD_ETCDIR}/bench.yaml\n${SUSPD_ETCDIR}/sim.yaml\n")
 foreach(f IN LISTS SUSPD_GAIN_FILES)
   get_filename_component(n ${f} NAME)
   string(APPEND conffiles "${SUSPD_ETCDIR}/gains/${n}\n")

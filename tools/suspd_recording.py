@@ -11,6 +11,9 @@ whose header and CRC verify, and reports the skipped bytes as gaps and how the f
     from suspd_recording import read
     rec = read("run.rec"); rec.ticks["u_out"], rec.events, rec.tail
 
+Format versions 3 and 2 are read; a version-2 file (before `road_cmd`) gets a road_cmd
+column of zeros, as suspd's reader gives it, so code written for version 3 reads both.
+
 Exit status of the command: 0 intact, 1 damaged but readable, 2 not a recording.
 """
 import json
@@ -26,7 +29,8 @@ import numpy as np
 
 FILE_MAGIC = b"SUSPDREC"
 BLOCK_MAGIC = b"SBLK"
-FORMAT_VERSION = 2  # the block framing this reader knows
+FORMAT_VERSION = 3  # the newest block framing and layout this reader knows
+OLDEST_FORMAT_VERSION = 2  # version 2: the same, with no road_cmd (widened on reading)
 BLOCK_TICKS, BLOCK_EVENTS = 1, 2
 MAX_BLOCK_RECORDS = 1 << 16
 _TYPES = {"uint8": "<u1", "uint32": "<u4", "uint64": "<u8", "int64": "<i8", "float32": "<f4", "float64": "<f8"}
@@ -127,8 +131,9 @@ def _header(buf, path, rec):
     if len(buf) < 24:
         raise NotARecording("%s: truncated header" % path)
     version, tick_size, event_size, json_len = struct.unpack_from("<IIII", buf, 8)
-    if version != FORMAT_VERSION:
-        raise NotARecording("%s: format version %d, this reader reads version %d" % (path, version, FORMAT_VERSION))
+    if not OLDEST_FORMAT_VERSION <= version <= FORMAT_VERSION:
+        raise NotARecording("%s: format version %d, this reader reads versions %d to %d"
+                            % (path, version, OLDEST_FORMAT_VERSION, FORMAT_VERSION))
     if tick_size == 0 or event_size == 0:
         raise NotARecording("%s: corrupt header (record sizes %d/%d)" % (path, tick_size, event_size))
     if len(buf) < 24 + json_len + 4:
@@ -152,6 +157,21 @@ def _header(buf, path, rec):
         raise NotARecording("%s: the header's record sizes %d/%d differ from the file's %d/%d"
                             % ((path,) + sizes + (tick_size, event_size)))
     return tick_size, event_size, tick_dt, event_dt, kinds if isinstance(kinds, list) else []
+
+
+def _widened(ticks):
+    """Version-2 ticks with the road_cmd column version 3 added (zeros), after the others."""
+    if "road_cmd" in ticks.dtype.names:
+        return ticks
+    dt = ticks.dtype
+    wide = np.dtype({"names": list(dt.names) + ["road_cmd"],
+                     "formats": [dt.fields[n][0] for n in dt.names] + ["<f8"],
+                     "offsets": [dt.fields[n][1] for n in dt.names] + [dt.itemsize],
+                     "itemsize": dt.itemsize + 8})
+    out = np.zeros(len(ticks), dtype=wide)
+    for n in dt.names:
+        out[n] = ticks[n]
+    return out
 
 
 def read(path):
@@ -195,6 +215,9 @@ def read(path):
             rec.blocks += 1
             at += 16 + nbytes + 4
         rec.ticks = np.concatenate(chunks) if chunks else np.zeros(0, dtype=tick_dt)
+        if rec.format_version == 2:
+            rec.ticks = _widened(rec.ticks)
+            rec.tick_dtype = rec.ticks.dtype
     finally:
         if isinstance(buf, mmap.mmap):
             buf.close()
@@ -205,7 +228,9 @@ def _summary(rec):
     h = rec.header
     t = rec.ticks
     out = ["recording  %s" % rec.path,
-           "version    format %d, suspd %s" % (rec.format_version, h.get("suspd_version", "?")),
+           "version    format %d%s, suspd %s" % (rec.format_version,
+                                                    " (older: no road_cmd, read as 0)" if rec.format_version < FORMAT_VERSION else "",
+                                                    h.get("suspd_version", "?")),
            "backend    %s, %s Hz, start %s" % (h.get("backend", "?"), h.get("rate_hz", "?"), h.get("start_time", "?"))]
     if len(t):
         span = (float(t["t_ns"][-1]) - float(t["t_ns"][0])) * 1e-9
@@ -218,6 +243,7 @@ def _summary(rec):
     out.append("")
     out.append("%-12s %-8s %6s  %-6s %14s %14s" % ("field", "type", "offset", "unit", "min", "max"))
     units = {f["name"]: f.get("unit", "") for f in h["tick_record"]["fields"]}
+    units.setdefault("road_cmd", "m")  # a version-2 header does not list it
     for name in rec.tick_dtype.names:
         col = t[name]
         lo = hi = "-"

@@ -1,4 +1,8 @@
 // The channel map's schema (`channels:` of a daemon config) and the bench's default wiring.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
 #include "schema.hpp"
 
 namespace suspd::config::detail {
@@ -43,6 +47,40 @@ void read_position(Reader& r, drivers::PositionChannel& p) {
     r.finish();
 }
 
+std::string volts(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+// The road plate's servo drive on a second AO channel (the paper's Section 5).
+void read_road_servo(Reader& r, const drivers::ValveChannel& valve, drivers::RoadServoChannel& s) {
+    s.enabled = r.boolean("enabled", s.enabled);
+    s.channel = static_cast<int>(r.integer("channel", s.channel, 0, 3));  // the 6229's AO 0-3
+    s.range = static_cast<int>(r.integer("range", s.range, 0, 15));
+    s.volts_per_m = r.number("volts_per_m", s.volts_per_m, Range::any(), "V/m");
+    if (s.volts_per_m == 0.0) r.fail("volts_per_m", "must not be 0 (its sign is the drive's direction)");
+    s.offset_v = r.number("offset", s.offset_v, Range::closed(-10, 10), "V");
+    s.stroke_m = r.number("stroke", s.stroke_m, Range::above(0), "m");
+    s.max_velocity = r.number("max_velocity", s.max_velocity, Range::above(0), "m/s");
+    s.max_acceleration = r.number("max_acceleration", s.max_acceleration, Range::above(0), "m/s^2");
+    s.ramp_s = r.number("ramp", s.ramp_s, Range::at_least(0), "s");
+    s.max_following_error = r.number("max_following_error", s.max_following_error, Range::above(0), "m");
+    s.following_error_s = r.number("following_error_s", s.following_error_s, Range::at_least(0), "s (0: never)");
+    s.lag_s = r.number("lag_s", s.lag_s, Range::closed(0, 1), "s");
+    // The command at either end of the stroke must be a voltage the AO channel (+-10 V) has:
+    // a clipped command would stop the plate short of where the limiter believes it is.
+    const double span = std::abs(s.offset_v) + std::abs(s.volts_per_m) * s.stroke_m;
+    if (span > 10.0)
+        r.fail("stroke", "|offset| + |volts_per_m| * stroke = " + volts(span) +
+                             " V exceeds the AO channel's 10 V: lower volts_per_m, stroke or offset");
+    // Only a wired servo owns its channel; a disabled section is never written.
+    if (s.enabled && s.channel == valve.channel)
+        r.fail("channel", "AO " + std::to_string(s.channel) +
+                              " is the valve's (channels.valve.channel): the road servo needs its own AO channel");
+    r.finish();
+}
+
 }  // namespace
 
 void read_channels(Reader& r, drivers::ChannelMap& m) {
@@ -71,6 +109,8 @@ void read_channels(Reader& r, drivers::ChannelMap& m) {
     va.safe_v = v.number("safe", va.safe_v, inside, "V");
     va.slew_v_per_s = v.number("slew", va.slew_v_per_s, Range::at_least(0), "V/s");
     v.finish();
+    Reader rs = r.section("road_servo");
+    read_road_servo(rs, m.valve, m.road_servo);
     m.zero_samples = static_cast<int>(r.integer("zero_samples", m.zero_samples, 0, 100000));
     r.finish();
 }
@@ -88,6 +128,11 @@ void bench_wiring_defaults(drivers::ChannelMap& m) {
     m.road.analog = {0, 0, drivers::Aref::Diff, 0.01, 0.0};
     m.accel = {1, 0, drivers::Aref::Diff, 1.0 / 0.10194, 0.0};  // sensitivity 0.10194 V/(m/s^2)
     m.valve.safe_v = m.valve.bias_v;
+    // The road servo's numbers as bench.yaml writes them, but disabled: a config must say
+    // `enabled: true` before the daemon moves a plate (the VM rigs use AO 1 for a sensor).
+    m.road_servo = {.enabled = false, .channel = 1, .range = 0, .volts_per_m = 100.0, .offset_v = 0.0,
+                    .stroke_m = 0.04, .max_velocity = 0.2, .max_acceleration = 3.0, .ramp_s = 2.0,
+                    .max_following_error = 0.005, .following_error_s = 0.1, .lag_s = 0.025};
 }
 
 }  // namespace suspd::config::detail

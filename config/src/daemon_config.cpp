@@ -105,6 +105,13 @@ void read_service(Reader& top, DaemonConfig& c) {
     Reader simr = top.section("sim");
     c.sim.scenario = simr.string("scenario", c.sim.scenario);
     c.sim.repeat = simr.boolean("repeat", c.sim.repeat);
+    c.sim.road = simr.choice("road", c.sim.road, {"servo", "scenario"});
+    Reader servo = simr.section("servo");
+    // The road plate's drive as the simulated bench models it (sim/servo.hpp).
+    auto& sv = c.sim.servo;
+    sv.bandwidth_hz = servo.number("bandwidth_hz", sv.bandwidth_hz, Range{0, 1000, true, false}, "Hz");
+    sv.damping = servo.number("damping", sv.damping, Range{0, 10, true, false}, "");
+    servo.finish();
     c.sim.plant_file = simr.string("plant_file", c.sim.plant_file);
     if (!c.sim.plant_file.empty()) {
         // Relative to the file that names it, as gains_file.

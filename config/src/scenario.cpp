@@ -1,12 +1,11 @@
 #include "suspd/config/scenario.hpp"
 
-#include <algorithm>
 #include <charconv>
-#include <string_view>
-#include <cstdlib>
 #include <filesystem>
+#include <string_view>
 
 #include "schema.hpp"
+#include "shipped_dir.hpp"
 #include "suspd/config/gains_text.hpp"
 #include "suspd/config/plant_file.hpp"
 #include "suspd/config/plant_table.hpp"
@@ -17,46 +16,14 @@ namespace fs = std::filesystem;
 using detail::Range;
 using detail::Reader;
 
-namespace {
-// The installed copy: PREFIX/share/suspd beside PREFIX/bin/suspd, wherever the binary was
-// installed (a package uses /usr whatever CMAKE_INSTALL_PREFIX the build was configured with),
-// else the configured prefix's.
-fs::path installed_dir() {
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) {
-        const fs::path beside = exe.parent_path().parent_path() / "share" / "suspd";
-        if (detail::path_exists(beside / "scenarios")) return beside;
-    }
-    return SUSPD_INSTALLED_CONFIG_DIR;
-}
-
-// $SUSPD_CONFIG_DIR first (an installed daemon, a user's own set), else the tree this
-// binary was built from, else the installed copy.
-fs::path scenario_dir() {
-    if (const char* env = std::getenv("SUSPD_CONFIG_DIR"); env != nullptr && *env != '\0')
-        return fs::path(env) / "scenarios";
-    const fs::path built = fs::path(SUSPD_CONFIG_DIR) / "scenarios";
-    if (detail::path_exists(built)) return built;
-    return installed_dir() / "scenarios";
-}
-}  // namespace
-
-std::vector<std::string> scenario_names() {
-    std::vector<std::string> out;
-    std::error_code ec;
-    for (fs::directory_iterator it(scenario_dir(), ec), end; !ec && it != end; it.increment(ec))
-        if (it->path().extension() == ".yaml") out.push_back(it->path().stem().string());
-    std::sort(out.begin(), out.end());
-    return out;
-}
+std::vector<std::string> scenario_names() { return detail::shipped_names("scenarios"); }
 
 std::string resolve_scenario(const std::string& name_or_file) {
     if (name_or_file.find('/') != std::string::npos || fs::path(name_or_file).extension() == ".yaml") {
         if (!detail::path_exists(name_or_file)) throw ConfigError(name_or_file + ": no such scenario file");
         return name_or_file;
     }
-    const fs::path p = scenario_dir() / (name_or_file + ".yaml");
+    const fs::path p = detail::shipped_dir("scenarios") / (name_or_file + ".yaml");
     if (detail::path_exists(p)) return p.string();
     std::string known;
     for (const auto& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;

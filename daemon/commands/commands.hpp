@@ -74,6 +74,7 @@ struct ReportArgs {
     std::string png;
     bool json = false;
     std::string weighting;              // empty: metrics.weighting of the recording's config, else iso2631-wk
+    bool save = false;                  // --save: also write REC.report.{txt,json,png} next to it
 };
 // `suspd report REC...`: metrics per armed segment from the measured signals, the figure.
 void add_report_command(CLI::App& app, ReportArgs& args);

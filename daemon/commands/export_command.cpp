@@ -258,7 +258,7 @@ int run_export_command(const ExportArgs& a) {
     try {
         if (!a.mat.empty()) {
             MatExportOptions opt;
-            opt.reserve_ticks = static_cast<std::uint64_t>(in.st_size) / sizeof(TickRecord);
+            opt.reserve_ticks = static_cast<std::uint64_t>(in.st_size) / reader.file_tick_bytes();
             MatExportResult res;
             ::close(mat.fd);  // matio opens the temporary file by its name
             mat.fd = -1;

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "experiment_command.hpp"
 #include "identify_command.hpp"
 #include "tune_command.hpp"
 
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
     add_export_command(app, exp);
     IdentifyArgs& identify = add_identify_command(app);
     TuneArgs& tune = add_tune_command(app);
+    ExperimentArgs& experiment = add_experiment_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("export")) return run_export_command(exp);
         if (app.got_subcommand("identify")) return run_identify_command(identify);
         if (app.got_subcommand("tune")) return run_tune_command(tune);
+        if (app.got_subcommand("experiment")) return run_experiment_command(experiment);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "suspd: %s\n", e.what());
         return kExitRunFailed;

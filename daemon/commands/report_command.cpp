@@ -1,6 +1,7 @@
-// `suspd report REC... [--png FILE] [--json] [--weighting W]`: the paper's metrics per
-// armed segment of each recording, from the measured signals; the six-panel figure.
-// Any file may be given: none ends the process.
+// `suspd report REC... [--png FILE] [--json] [--weighting W] [--save]`: the paper's metrics
+// per armed segment of each recording, from the measured signals; per window and per
+// controller for an experiment's recording; the six-panel figure; the files next to the
+// recording. Any file may be given: none ends the process.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -8,6 +9,7 @@
 #include "commands.hpp"
 #include "suspd/control/metrics.hpp"
 #include "suspd/offline/report.hpp"
+#include "suspd/offline/report_files.hpp"
 
 namespace suspd::daemon {
 
@@ -16,9 +18,10 @@ void add_report_command(CLI::App& app, ReportArgs& a) {
         "report",
         "Metrics of each armed segment (ARMED under one controller, up to a disarm, fault, controller change "
         "or tick gap) of recordings, from the measured signals: rms_acc, rms_acc_w, crest_factor, mtvv, vdv, "
-        "peak_acc, peak_x1, peak_rsd, peak_rtf (- or null where the recording has no channel for it). Exit "
-        "status: 0 all read, 1 a recording is damaged (reported as far as it reads), 2 no file is a recording "
-        "or the figure could not be drawn");
+        "peak_acc, peak_x1, peak_rsd, peak_rtf (- or null where the recording has no channel for it). A "
+        "recording of an experiment is reported per measured window, with the table of the paper's Tables 4/5 "
+        "per controller. Exit status: 0 all read, 1 a recording is damaged (reported as far as it reads), 2 no "
+        "file is a recording, the figure could not be drawn (--png) or a report file not written (--save)");
     s->add_option("files", a.files, "Recordings (side by side)")->required();
     s->add_option("--png", a.png, "Also draw the paper's six-panel figure of the segments into FILE "
                                   "(needs python3 with matplotlib)");
@@ -27,12 +30,16 @@ void add_report_command(CLI::App& app, ReportArgs& a) {
                   "Frequency weighting of rms_acc_w, crest_factor, mtvv, vdv (default: the recording config's "
                   "metrics.weighting, else iso2631-wk)")
         ->check(CLI::IsMember({"iso2631-wk", "iso2631-wd", "paper-eq46"}));
+    s->add_flag("--save", a.save,
+                "Also write REC's report next to it: REC.report.txt, .report.json and .report.png (REC without "
+                "its .suspd/.rec extension; without matplotlib the PNG is skipped, said so)");
 }
 
 int run_report_command(const ReportArgs& a) {
+    const bool save = a.save;
     ReportOptions opt;
     opt.weighting = a.weighting;
-    opt.traces = !a.png.empty();
+    opt.traces = !a.png.empty() || save;
     std::vector<RecordingReport> rs;
     rs.reserve(a.files.size());
     bool any = false, damaged = false;
@@ -45,8 +52,11 @@ int run_report_command(const ReportArgs& a) {
         }
         any = true;
         damaged = damaged || r.damaged;
-        for (const std::string& w : r.warnings) std::fprintf(stderr, "suspd report: %s: warning: %s\n", f.c_str(), w.c_str());
-        if (r.segments.empty()) std::fprintf(stderr, "suspd report: %s: no armed segment\n", f.c_str());
+        for (const std::string& w : r.warnings)
+            std::fprintf(stderr, "suspd report: %s: warning: %s\n", f.c_str(), w.c_str());
+        if (r.segments.empty())
+            std::fprintf(stderr, "suspd report: %s: %s\n", f.c_str(),
+                         r.experiment ? "no measured window" : "no armed segment");
     }
     if (a.json) {
         // replace: paths and header strings are not always UTF-8.
@@ -62,6 +72,19 @@ int run_report_command(const ReportArgs& a) {
         if (!fig.ok) {
             std::fprintf(stderr, "suspd report: --png %s: %s\n", a.png.c_str(), fig.message.c_str());
             rc = kExitBadInput;
+        }
+    }
+    if (save) {
+        for (const RecordingReport& r : rs) {
+            if (!r.recording) continue;
+            const ReportFiles files = write_report_files(r);
+            for (const std::string& w : files.written) std::fprintf(stderr, "suspd report: wrote %s\n", w.c_str());
+            if (!files.png_error.empty())
+                std::fprintf(stderr, "suspd report: --save: no %s: %s\n", files.png.c_str(), files.png_error.c_str());
+            if (!files.ok()) {
+                std::fprintf(stderr, "suspd report: --save: %s\n", files.error.c_str());
+                rc = kExitBadInput;
+            }
         }
     }
     return rc;

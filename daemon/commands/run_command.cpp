@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "suspd/config/daemon_config.hpp"
 #include "suspd/offline/replay.hpp"
+#include "suspd/offline/report_files.hpp"
 #include "suspd/recording/recording_info.hpp"
 #include "suspd/service/loop_reporter.hpp"
 
@@ -113,6 +114,14 @@ int run_run_command(const RunArgs& args) {
         return kExitBadInput;
     }
     if (!prepare_replay(cfg, a.daemon)) return kExitBadInput;
+    // An experiment's end report: the code of `suspd report --save`, on its closed recording
+    // (LoopCommands runs this on a thread of its own, never the loop's or the socket's).
+    a.daemon.report_maker = [](const std::string& recording) {
+        const ReportFiles f = write_report_files(recording);
+        if (!f.ok()) throw std::runtime_error(f.error);
+        if (!f.png_error.empty()) spdlog::warn("experiment report: no figure: {}", f.png_error);
+        return f.written;
+    };
     std::unique_ptr<Daemon> daemon;
     try {
         daemon = std::make_unique<Daemon>(cfg, a.daemon);

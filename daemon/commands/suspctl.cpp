@@ -2,6 +2,7 @@
 //
 //   suspctl [--socket PATH] [--timeout MS] status | arm | disarm | reset | controller NAME
 //           | gains set KEY=VALUE... | gains load FILE | record start FILE | record stop
+//           | experiment start FILE | experiment stop
 //
 // Exit codes: 0 done; 1 the daemon refused (its reason on stderr); 2 usage error, cannot
 // connect, no reply in time, or a reply that is not one.
@@ -52,9 +53,24 @@ struct Args {
     std::string socket_path = "/run/suspd/control.sock";
     int timeout_ms = 2000;
     std::vector<std::string> words;
-    std::string name, gains_file, record_file;
+    std::string name, gains_file, record_file, experiment_file;
     std::vector<std::string> pairs;
 };
+
+// The daemon's working directory is not the caller's: a relative FILE means the caller's.
+std::string absolute_path(const std::string& file) {
+    std::error_code ec;
+    const auto abs = std::filesystem::absolute(file, ec);
+    return ec ? file : abs.lexically_normal().string();
+}
+
+// An experiment is a NAME of config/experiments (no '/', no .yaml/.yml: the daemon resolves
+// it, as config::resolve_experiment does) or a path, made absolute here.
+std::string experiment_argument(const std::string& file) {
+    const std::string ext = std::filesystem::path(file).extension().string();
+    if (file.find('/') == std::string::npos && ext != ".yaml" && ext != ".yml") return file;
+    return absolute_path(file);
+}
 
 // Each subcommand records its words; build_request() validates them (one rule set,
 // shared with the tests).
@@ -66,7 +82,8 @@ void add_commands(CLI::App& app, Args& a) {
     std::string& record_file = a.record_file;
     for (const char* simple : {"status", "arm", "disarm", "reset"}) {
         static const std::map<std::string, std::string> help = {
-            {"status", "Print state, tick, gains, latency, overruns, drops and last fault as JSON"},
+            {"status", "Print state, tick, gains, latency, overruns, drops, last fault and the experiment as JSON "
+                       "(a running or ended experiment also in a line on stderr)"},
             {"arm", "Arm the controller (IDLE -> ARMED)"},
             {"disarm", "Disarm: the valve goes to its safe voltage"},
             {"reset", "Clear a latched fault"}};
@@ -89,12 +106,7 @@ void add_commands(CLI::App& app, Args& a) {
         ->required();
     gains->add_subcommand("load", "Load a gains file (YAML), validated like the config")
         ->fallthrough()
-        // The daemon's working directory is not the caller's: a relative FILE means the caller's.
-        ->callback([&] {
-            std::error_code ec;
-            const auto abs = std::filesystem::absolute(gains_file, ec);
-            words = {"gains", "load", ec ? gains_file : abs.lexically_normal().string()};
-        })
+        ->callback([&] { words = {"gains", "load", absolute_path(gains_file)}; })
         ->add_option("FILE", gains_file,
                      "Gains file (relative: to this shell's directory). The service reads it itself and "
                      "cannot see home directories or /tmp: use /etc/suspd/gains/ or /var/lib/suspd/gains/")
@@ -107,6 +119,72 @@ void add_commands(CLI::App& app, Args& a) {
         ->add_option("FILE", record_file, "Recording file")
         ->required();
     record->add_subcommand("stop", "Stop the recording")->fallthrough()->callback([&] { words = {"record", "stop"}; });
+
+    CLI::App* exp = app.add_subcommand("experiment", "Run an experiment in the daemon's loop, or stop it")
+                        ->fallthrough()
+                        ->require_subcommand(1, 1);
+    exp->add_subcommand("start",
+                        "Run an experiment (its road, the controllers in turn, recorded, then the report); "
+                        "`status` shows its segment and progress")
+        ->fallthrough()
+        ->callback([&a, &words] { words = {"experiment", "start", experiment_argument(a.experiment_file)}; })
+        ->add_option("FILE", a.experiment_file,
+                     "NAME of config/experiments (e.g. paper-exp-bump) or a YAML file (relative: to this "
+                     "shell's directory; the service must be able to read it)")
+        ->required();
+    exp->add_subcommand("stop", "Stop the experiment: the road ramps home, the valve goes safe")
+        ->fallthrough()
+        ->callback([&] { words = {"experiment", "stop"}; });
+}
+
+// A field of an object, null when absent (what the daemon sends is read, never trusted to
+// have a type: a surprise prints as "?", it does not throw).
+const nlohmann::json& field(const nlohmann::json& j, const char* key) {
+    static const nlohmann::json none;
+    if (!j.is_object()) return none;
+    const auto it = j.find(key);
+    return it == j.end() ? none : *it;
+}
+
+std::string percent(const nlohmann::json& j) {
+    if (!j.is_number()) return "?%";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f%%", 100.0 * j.get<double>());
+    return buf;
+}
+
+std::string text_of(const nlohmann::json& j, const char* key) {
+    const nlohmann::json& v = field(j, key);
+    if (v.is_null()) return "?";
+    return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+// status: the experiment in a line for people (the JSON on stdout stays as the daemon sent
+// it, for scripts). Empty when none has run.
+std::string experiment_summary(const nlohmann::json& data) {
+    const nlohmann::json& e = field(data, "experiment");
+    const nlohmann::json& end = field(e, "end");
+    const bool active = field(e, "active") == true;
+    if (!active && !end.is_object()) return {};
+    std::string s = "experiment " + text_of(e, "name");
+    if (active)
+        return s + ": segment " + text_of(e, "segment") + "/" + text_of(e, "segments") + ", rep " + text_of(e, "rep") +
+               ", " + text_of(e, "controller") + ", " + text_of(e, "phase") + " " + percent(field(e, "phase_progress")) +
+               "; progress " + percent(field(e, "progress"));
+    const std::string reason = text_of(end, "reason");
+    s += " ended: " + reason;
+    if (const nlohmann::json& f = field(end, "fault"); f.is_string()) s += " (" + f.get<std::string>() + ")";
+    if (reason != "done") s += " at segment " + text_of(end, "segment");  // where it stopped short
+    const nlohmann::json& r = field(e, "report");
+    if (r.is_object()) {
+        const std::string state = text_of(r, "state");
+        s += "; report " + state;
+        if (state == "failed") s += ": " + text_of(r, "error");
+        if (const nlohmann::json& files = field(r, "files"); state == "done" && files.is_array())
+            for (const auto& f : files)
+                if (f.is_string()) s += "\n  " + f.get<std::string>();
+    }
+    return s;
 }
 
 // Sends the request and prints the reply; the exit code says how it went.
@@ -130,6 +208,8 @@ int send(const Args& a, const nlohmann::json& request) {
     } else {
         std::cout << pretty(reply.data) << "\n";
     }
+    if (request.value("cmd", std::string()) == "status")
+        if (const std::string line = experiment_summary(reply.data); !line.empty()) std::cerr << line << "\n";
     return kExitOk;
 }
 

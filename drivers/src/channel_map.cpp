@@ -69,6 +69,47 @@ std::string check_analog(const char* name, const AnalogInput& a, int ai_channels
     return {};
 }
 
+// The road servo's AO channel, scale and limits (only when it is wired).
+std::string check_road_servo(const RoadServoChannel& r, const ValveChannel& v, int ao_channels) {
+    constexpr double kAoVolts = 10.0;  // the 6229's AO range: +-10 V
+    const std::string who = "road_servo: ";
+    if (r.channel < 0 || r.channel >= ao_channels)
+        return who + "AO channel " + num(r.channel) + " does not exist (the card has AO 0.." + num(ao_channels - 1) +
+               ")";
+    if (r.channel == v.channel)
+        return who + "AO channel " + num(r.channel) + " is the valve's: the servo needs an AO channel of its own "
+               "(the 6229's second, AO 1)";
+    if (r.range < 0) return who + "AO range " + num(r.range) + " is not a range index (0 = +-10 V)";
+    if (!(std::isfinite(r.volts_per_m) && r.volts_per_m != 0.0))
+        return who + "volts_per_m must be a finite, non-zero number of volts per metre of commanded position (got " +
+               num(r.volts_per_m) + ")";
+    if (!std::isfinite(r.offset_v))
+        return who + "offset_v must be a finite voltage (the drive's input at the rest position; got " +
+               num(r.offset_v) + ")";
+    if (!(std::isfinite(r.stroke_m) && r.stroke_m > 0.0))
+        return who + "stroke_m must be a positive number of metres (the plate's travel from rest; got " +
+               num(r.stroke_m) + ")";
+    const double reach = std::fabs(r.offset_v) + std::fabs(r.volts_per_m) * r.stroke_m;
+    if (!(reach <= kAoVolts))
+        return who + "the full stroke needs |offset_v| + |volts_per_m| * stroke_m = " + num(reach) +
+               " V, beyond the AO's +-10 V: lower volts_per_m or stroke_m, or bring offset_v towards 0";
+    if (!(std::isfinite(r.max_velocity) && r.max_velocity > 0.0))
+        return who + "max_velocity must be a positive number of m/s (got " + num(r.max_velocity) + ")";
+    if (!(std::isfinite(r.max_acceleration) && r.max_acceleration > 0.0))
+        return who + "max_acceleration must be a positive number of m/s^2 (got " + num(r.max_acceleration) + ")";
+    if (!(std::isfinite(r.ramp_s) && r.ramp_s >= 0.0))
+        return who + "ramp_s must be a number of seconds >= 0 (got " + num(r.ramp_s) + ")";
+    if (!(std::isfinite(r.max_following_error) && r.max_following_error > 0.0))
+        return who + "max_following_error must be a positive number of metres (got " + num(r.max_following_error) +
+               ")";
+    if (!(std::isfinite(r.lag_s) && r.lag_s >= 0.0))
+        return who + "lag_s must be a number of seconds >= 0 (got " + num(r.lag_s) + ")";
+    if (!(std::isfinite(r.following_error_s) && r.following_error_s >= 0.0))
+        return who + "following_error_s must be a number of seconds >= 0 (0: never a fault; got " +
+               num(r.following_error_s) + ")";
+    return {};
+}
+
 }  // namespace
 
 std::string check_channel_map(const ChannelMap& m, int counters, int ai_channels) {
@@ -146,6 +187,9 @@ std::string check_channel_map(const ChannelMap& m, int counters, int ai_channels
                ", " + num(v.v_max) + "] V";
     if (!(std::isfinite(v.slew_v_per_s) && v.slew_v_per_s >= 0.0))
         return "valve: slew limit " + num(v.slew_v_per_s) + " V/s must be >= 0 (0: none)";
+
+    if (m.road_servo.enabled)
+        if (std::string r = check_road_servo(m.road_servo, v, ao_channels); !r.empty()) return r;
 
     if (m.zero_samples < 1)
         return "zero_samples must be at least 1 (got " + num(m.zero_samples) + ")";

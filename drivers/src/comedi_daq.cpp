@@ -1,4 +1,5 @@
-// ComediDaq: open/close and the real-time side (one instruction list per read, one write).
+// ComediDaq: open/close and the real-time side (one instruction list per read, one write of
+// the outputs).
 #include "suspd/drivers/comedi_daq.hpp"
 
 #include <cerrno>
@@ -24,6 +25,7 @@ void ComediDaq::open(const ChannelMap& map) {
     warnings_.clear();
     locked_.clear();
     errno_ = 0;
+    servo_ = false;
     device_ = map.device;
     ComediHandle h = api_.open(map.device.c_str());
     if (h == nullptr) throw DaqError(detail::open_error(map.device, api_.last_errno()));
@@ -44,6 +46,7 @@ void ComediDaq::open(const ChannelMap& map) {
         }
         build_insn_list(map);
         valve_ = ValveStage(map.valve, rate_hz_);
+        road_ = RoadStage(map.road_servo);
     } catch (...) {
         unlock_and_close(h);
         throw;
@@ -52,6 +55,9 @@ void ComediDaq::open(const ChannelMap& map) {
     ao_chan_ = static_cast<unsigned>(map.valve.channel);
     ao_range_ = static_cast<unsigned>(map.valve.range);
     safe_code_ = valve_code(valve_.safe_v());
+    servo_ = map.road_servo.enabled;
+    road_chan_ = static_cast<unsigned>(map.road_servo.channel);
+    road_range_ = static_cast<unsigned>(map.road_servo.range);
     h_ = h;
     open_.store(true, std::memory_order_release);
     if (safe() != Status::Ok) {
@@ -59,6 +65,15 @@ void ComediDaq::open(const ChannelMap& map) {
         close_handle();
         throw DaqError("cannot write the safe voltage to AO " + std::to_string(map.valve.channel) + " of " + device_ +
                        ": " + std::strerror(err));
+    }
+    // The road's rest position, once: from here on the DAC holds what the loop commands, and
+    // every later move is a ramp the loop plans.
+    if (servo_ && api_.data_write(h_, static_cast<unsigned>(ao_sub_), road_chan_, road_range_, AREF_GROUND,
+                                  road_code(0.0)) < 0) {
+        const int err = api_.last_errno();
+        close_handle();
+        throw DaqError("cannot write the road servo's rest position to AO " + std::to_string(map.road_servo.channel) +
+                       " of " + device_ + ": " + detail::errno_text(err));
     }
 }
 
@@ -83,6 +98,10 @@ void ComediDaq::close() noexcept {
 
 lsampl_t ComediDaq::valve_code(double volts) const noexcept {
     return detail::volts_to_code(ao_poly_, volts, ao_maxdata_);
+}
+
+lsampl_t ComediDaq::road_code(double road_m) const noexcept {
+    return detail::volts_to_code(road_poly_, road_.volts(road_m), road_maxdata_);
 }
 
 Status ComediDaq::read(RawInputs& out) noexcept {
@@ -113,6 +132,28 @@ Status ComediDaq::write(double valve_volts) noexcept {
         return Status::WriteError;
     }
     valve_.written(v);
+    return Status::Ok;
+}
+
+Status ComediDaq::write_outputs(double valve_volts, double road_m) noexcept {
+    if (!is_open()) return Status::NotOpen;
+    if (!servo_) return write(valve_volts);
+    const double v = valve_.command(valve_volts);  // as write(): non-finite -> the safe voltage
+    const double z = road_.command(road_m);        // clamped to the stroke, non-finite -> the last
+    out_data_[0] = valve_code(v);
+    out_data_[1] = road_code(z);
+    // Both writes in one ioctl: a tick stays at two (the read list and this).
+    const int n = api_.do_insnlist(h_, &out_list_);
+    if (n < 0) {
+        errno_ = api_.last_errno();
+        return Status::WriteError;
+    }
+    if (n < static_cast<int>(out_list_.n_insns)) {  // not seen in practice
+        errno_ = EIO;
+        return Status::WriteError;
+    }
+    valve_.written(v);
+    road_.written(z);
     return Status::Ok;
 }
 

@@ -1,4 +1,4 @@
-// ComediDaq set-up (non-real-time): subdevices, ranges, calibration, counters, the tick's list.
+// ComediDaq set-up (non-real-time): subdevices, ranges, calibration, counters, the tick's lists.
 #include <string>
 
 #include "comedi_common.hpp"
@@ -112,6 +112,16 @@ void ComediDaq::check_ranges(ComediHandle h, const ChannelMap& map) {
                        str(map.valve.channel) + " of board '" + board_ + "' (ranges 0.." + str(n - 1) +
                        "): fix the valve's `range` in the channel map");
     ao_maxdata_ = api_.get_maxdata(h, static_cast<unsigned>(ao_sub_), static_cast<unsigned>(map.valve.channel));
+
+    // The road servo's channel exists (check_channel_map, against the card's AO count); its range must too.
+    const RoadServoChannel& r = map.road_servo;
+    if (!r.enabled) return;
+    const int nr = api_.get_n_ranges(h, static_cast<unsigned>(ao_sub_), static_cast<unsigned>(r.channel));
+    if (r.range >= nr)
+        throw DaqError("road_servo: AO range " + str(r.range) + " does not exist on AO channel " + str(r.channel) +
+                       " of board '" + board_ + "' (ranges 0.." + str(nr - 1) +
+                       "): fix the road servo's `range` in the channel map");
+    road_maxdata_ = api_.get_maxdata(h, static_cast<unsigned>(ao_sub_), static_cast<unsigned>(r.channel));
 }
 
 void ComediDaq::load_calibration(ComediHandle h, const ChannelMap& map) {
@@ -134,6 +144,11 @@ void ComediDaq::load_calibration(ComediHandle h, const ChannelMap& map) {
     converter(static_cast<unsigned>(ao_sub_), static_cast<unsigned>(map.valve.channel),
               static_cast<unsigned>(map.valve.range), ComediDirection::FromPhysical,
               "AO channel " + str(map.valve.channel) + " range " + str(map.valve.range) + " (valve)", ao_poly_);
+    if (map.road_servo.enabled)
+        converter(static_cast<unsigned>(ao_sub_), static_cast<unsigned>(map.road_servo.channel),
+                  static_cast<unsigned>(map.road_servo.range), ComediDirection::FromPhysical,
+                  "AO channel " + str(map.road_servo.channel) + " range " + str(map.road_servo.range) + " (road servo)",
+                  road_poly_);
 }
 
 void ComediDaq::configure_counter(ComediHandle h, int counter, const char* signal, int pfi_a, int pfi_b) {
@@ -190,6 +205,25 @@ void ComediDaq::build_insn_list(const ChannelMap& map) {
     }
     list_.n_insns = static_cast<unsigned>(n);
     list_.insns = insns_.data();
+
+    // The outputs of a tick with a road servo: both AO writes in one list (one ioctl), the
+    // valve first, as write() alone would do it.
+    out_insns_ = {};
+    out_data_ = {};
+    out_list_ = {0, nullptr};
+    if (!map.road_servo.enabled) return;
+    auto write_insn = [&](std::size_t i, int chan, int range) {
+        comedi_insn& out = out_insns_[i];
+        out.insn = INSN_WRITE;
+        out.n = 1;
+        out.data = &out_data_[i];
+        out.subdev = static_cast<unsigned>(ao_sub_);
+        out.chanspec = CR_PACK(static_cast<unsigned>(chan), static_cast<unsigned>(range), AREF_GROUND);
+    };
+    write_insn(0, map.valve.channel, map.valve.range);
+    write_insn(1, map.road_servo.channel, map.road_servo.range);
+    out_list_.n_insns = static_cast<unsigned>(out_insns_.size());
+    out_list_.insns = out_insns_.data();
 }
 
 }  // namespace suspd::drivers

@@ -39,6 +39,7 @@ int rate_ratio(double plant_hz, double control_hz) {
 SimDaq::SimDaq(SimDaqConfig cfg, std::shared_ptr<const sim::Road> road)
     : cfg_(std::move(cfg)),
       road_(std::move(road)),
+      servo_(cfg_.servo),
       plant_(cfg_.plant),
       accel_(cfg_.sensors, cfg_.control_rate_hz),
       adc_(cfg_.sensors.adc_bits, cfg_.sensors.adc_vmin, cfg_.sensors.adc_vmax),
@@ -100,11 +101,17 @@ void SimDaq::open(const ChannelMap& map) {
     prev_raw_ = {};
     have_prev_ = false;
     first_read_ = true;
+    stalled_ = false;
     plant_ok_ = true;
     bad_state_ = nullptr;
 
     valve_stage_ = ValveStage(map.valve, cfg_.control_rate_hz);
     valve_ = plant_.state().uv;
+    // The road servo at rest at 0 m (the card writes its rest code at open).
+    servo_on_ = map.road_servo.enabled && cfg_.use_servo;
+    road_stage_ = RoadStage(map.road_servo);
+    road_rest_v_ = servo_on_ ? dac_.volts(dac_.code(road_stage_.volts(0.0))) : 0.0;  // unchecked unless enabled
+    servo_.reset(0.0, 0.0);
     open_ = true;
     (void)safe();  // as the card does at the end of open()
 }
@@ -119,7 +126,7 @@ double SimDaq::true_value(int signal, double acc_volts) const noexcept {
     switch (static_cast<Signal>(signal)) {
         case Signal::Chassis: return plant_.state().x1;
         case Signal::Wheel: return plant_.state().x3;
-        case Signal::Road: return road_->zr(plant_.time());
+        case Signal::Road: return road().zr(plant_.time());
         case Signal::Accel: return acc_volts;  // already volts: the sensor model made them
     }
     return 0.0;
@@ -164,7 +171,7 @@ Status SimDaq::read(RawInputs& out) noexcept {
     if (!first_read_) {
         // One control period: N RK4 substeps with the valve held at what was last applied.
         for (int i = 0; i < substeps_; ++i) {
-            if (!plant_.step(valve_, h_, *road_)) {
+            if (!plant_.step(valve_, h_, road())) {
                 plant_ok_ = false;
                 bad_state_ = plant_.nonfinite_state();
                 return Status::ReadError;
@@ -239,6 +246,26 @@ void SimDaq::drive(double volts) noexcept {
 Status SimDaq::write(double valve_volts) noexcept {
     if (!open_) return Status::NotOpen;
     drive(valve_stage_.command(valve_volts));  // non-finite -> the safe voltage
+    return Status::Ok;
+}
+
+Status SimDaq::write_outputs(double valve_volts, double road_m) noexcept {
+    if (!open_) return Status::NotOpen;
+    if (!servo_on_) return write(valve_volts);
+    drive(valve_stage_.command(valve_volts));
+    const double z = road_stage_.command(road_m);  // the card's limits: stroke, non-finite holds
+    road_stage_.written(z);
+    // Through the AO's DAC, relative to the rest code (the plate's 0 m); check_channel_map
+    // keeps the whole stroke inside +-10 V, so the code is never clamped.
+    const double volts = dac_.volts(dac_.code(road_stage_.volts(z)));
+    // The command takes effect now, at a substep boundary: the plate's position is continuous
+    // there, so the plant's cached zr at its next step's start stays right.
+    const double t = plant_.time();
+    bool stall = false;
+    for (const Fault& f : cfg_.faults) stall = stall || (f.kind == Fault::Kind::ServoStall && f.active(t));
+    if (stall && !stalled_) stall_m_ = servo_.zr(t);  // a jammed drive: the plate stops where it is
+    stalled_ = stall;
+    servo_.command(t, stall ? stall_m_ : (volts - road_rest_v_) / road_stage_.volts_per_m());
     return Status::Ok;
 }
 

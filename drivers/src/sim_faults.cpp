@@ -17,6 +17,7 @@ constexpr KindName kKinds[] = {
     {Fault::Kind::CounterJump, "counter_jump"}, {Fault::Kind::CounterWrap, "counter_wrap"},
     {Fault::Kind::NoiseBurst, "noise_burst"}, {Fault::Kind::ValveStuck, "valve_stuck"},
     {Fault::Kind::LateTick, "late_tick"},     {Fault::Kind::Crash, "crash"},
+    {Fault::Kind::ServoStall, "servo_stall"},
 };
 
 }  // namespace
@@ -52,6 +53,7 @@ bool fault_uses_signal(Fault::Kind k) noexcept {
         case Fault::Kind::ReadError:
         case Fault::Kind::ValveStuck:
         case Fault::Kind::LateTick:
+        case Fault::Kind::ServoStall:
         case Fault::Kind::Crash: return false;
         default: return true;
     }
@@ -87,6 +89,9 @@ std::string check_faults(const std::vector<Fault>& faults, const ChannelMap& map
                 break;
             case Fault::Kind::NoiseBurst:
                 if (f.magnitude < 0.0) return who + ": magnitude is an RMS, it must be >= 0";
+                break;
+            case Fault::Kind::ServoStall:
+                if (!map.road_servo.enabled) return who + ": needs a road servo (channels.road_servo.enabled)";
                 break;
             case Fault::Kind::LateTick:
                 if (f.magnitude < 0.0 || f.magnitude > 10.0)

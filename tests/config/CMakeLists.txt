@@ -9,5 +9,7 @@ suspd_test(test_config
     test_key_origin.cpp
     test_metrics_weighting.cpp
     test_plant_file.cpp
+    test_experiment.cpp
+    test_road_servo_config.cpp
   LIBS suspd_config
   LABELS unit)

@@ -42,6 +42,18 @@ inline void check_same_channels(const suspd::drivers::ChannelMap& a, const suspd
     CHECK(a.valve.safe_v == b.valve.safe_v);
     CHECK(a.valve.bias_v == b.valve.bias_v);
     CHECK(a.valve.slew_v_per_s == b.valve.slew_v_per_s);
+    const auto &r = a.road_servo, &q = b.road_servo;
+    CHECK(r.enabled == q.enabled);
+    CHECK(r.channel == q.channel);
+    CHECK(r.range == q.range);
+    CHECK(r.volts_per_m == q.volts_per_m);
+    CHECK(r.offset_v == q.offset_v);
+    CHECK(r.stroke_m == q.stroke_m);
+    CHECK(r.max_velocity == q.max_velocity);
+    CHECK(r.max_acceleration == q.max_acceleration);
+    CHECK(r.ramp_s == q.ramp_s);
+    CHECK(r.max_following_error == q.max_following_error);
+    CHECK(r.following_error_s == q.following_error_s);
     CHECK(a.zero_samples == b.zero_samples);
 }
 
@@ -86,6 +98,8 @@ inline void check_same_config(const suspd::config::DaemonConfig& a, const suspd:
     CHECK(a.recording.block_ticks == b.recording.block_ticks);
     CHECK(a.sim.scenario == b.sim.scenario);
     CHECK(a.sim.repeat == b.sim.repeat);
+    CHECK(a.sim.servo.bandwidth_hz == b.sim.servo.bandwidth_hz);
+    CHECK(a.sim.servo.damping == b.sim.servo.damping);
     CHECK(a.metrics_weighting == b.metrics_weighting);
 }
 

@@ -104,6 +104,10 @@ TEST_CASE("config/extends: sim.yaml gives exactly the values of the old, repeate
     // without PREEMPT_RT (the stall limit did not exist before).
     CHECK(now.supervisor.max_gap_s == 0.05);
     before.supervisor.max_gap_s = now.supervisor.max_gap_s;
+    // And the road servo bench.yaml has wired since (the old file had no road_servo section).
+    CHECK(now.channels.road_servo.enabled);
+    CHECK_FALSE(before.channels.road_servo.enabled);
+    before.channels.road_servo.enabled = true;
     suspd_test::check_same_config(now, before);
     CHECK(now.backend == "sim");
     CHECK(now.socket.path == "/tmp/suspd-sim.sock");
@@ -209,10 +213,15 @@ TEST_CASE("config/extends: the other shipped configs still load") {
     CHECK(vm.supervisor.stuck_s == 10.0);
     CHECK(vm.supervisor.max_saturated_s == 2.0);
     CHECK(vm.files.size() == 1);
+    // Its bench emulator writes the AO channels, AO 1 among them: no servo there.
+    CHECK_FALSE(vm.channels.road_servo.enabled);
 }
 
 TEST_CASE("config/extends: the built-in default wiring is bench.yaml's") {
     // A config that says nothing about channels gets the same map as bench.yaml writes.
-    const auto bare = config::load_daemon_config(write("bare.yaml", "loop:\n  rate: 1000\n"));
+    auto bare = config::load_daemon_config(write("bare.yaml", "loop:\n  rate: 1000\n"));
+    // All but one value: the road servo is bench.yaml's, but moves nothing until enabled.
+    CHECK_FALSE(bare.channels.road_servo.enabled);
+    bare.channels.road_servo.enabled = true;
     suspd_test::check_same_channels(bare.channels, config::load_daemon_config(kBench).channels);
 }

@@ -31,7 +31,7 @@ TEST_CASE("config/bench.yaml fits the unit: socket group suspd, recordings in th
     CHECK(c.socket.group == "suspd");
     CHECK(c.recording.dir == "/var/lib/suspd/recordings");
     CHECK(c.loop.priority <= 80);  // systemd/suspd.service: LimitRTPRIO=80
-    CHECK(config::key_origin(c, "loop.priority") == kBench + ":46: loop.priority");
+    CHECK(config::key_origin(c, "loop.priority") == kBench + ":61: loop.priority");
 }
 
 TEST_CASE("config/recording.dir must be absolute: socket names are confined to it") {

@@ -26,7 +26,7 @@ def check(cond, what):
 
 os.makedirs(work, exist_ok=True)
 subprocess.run([make, work], check=True)
-for name in ("clean", "corrupt", "torn"):
+for name in ("clean", "corrupt", "torn", "v2"):
     path = os.path.join(work, name + ".rec")
     with open(os.path.join(work, name + ".expected.json")) as f:
         want = json.load(f)
@@ -54,7 +54,7 @@ for name in ("clean", "corrupt", "torn"):
     # The same file through `suspd recording info --json`.
     p = subprocess.run([suspd, "recording", "info", "--json", path], capture_output=True, text=True)
     info = json.loads(p.stdout)
-    check(p.returncode == (0 if name == "clean" else 1), "%s: recording info exit %d" % (name, p.returncode))
+    check(p.returncode == (0 if name in ("clean", "v2") else 1), "%s: recording info exit %d" % (name, p.returncode))
     check(info["ticks"] == len(want["ticks"]) and info["tail"]["state"] == want["tail"] and
           info["event_records"] == len(want["events"]) and len(info["gaps"]) == len(want["gaps"]),
           "%s: recording info disagrees: %s" % (name, {k: info[k] for k in ("ticks", "tail", "event_records", "gaps")}))

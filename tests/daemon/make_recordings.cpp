@@ -4,9 +4,10 @@
 //   make_recordings DIR [--small]
 //
 // DIR/clean.rec, DIR/corrupt.rec (a block in the middle damaged), DIR/torn.rec (cut inside
-// its last block), each with DIR/NAME.expected.json: every tick's fields by member (floats
-// as their bit patterns), the events, the gaps and the tail, as RecordingReader sees them.
-// --small: a few ticks and a minimal header (seed-sized), the same three files.
+// its last block), DIR/v2.rec (clean.rec as format version 2 wrote it: no road_cmd), each
+// with DIR/NAME.expected.json: every tick's fields by member (floats as their bit
+// patterns), the events, the gaps and the tail, as RecordingReader sees them.
+// --small: a few ticks and a minimal header (seed-sized), the same four files.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -71,6 +72,7 @@ TickRecord make_tick(std::uint64_t i) {
     r.overruns = static_cast<std::uint32_t>(i / 10);
     r.saturated = static_cast<std::uint8_t>(i % 2);
     r.missed = static_cast<std::uint32_t>(i % 13 == 0 ? i / 13 : 0);
+    r.road_cmd = i % 50 == 7 ? -0.0 : 0.02 * std::sin(0.01 * x);
     return r;
 }
 
@@ -86,7 +88,7 @@ nlohmann::json tick_json(const TickRecord& r) {
                                                 {"acc", r.acc},             {"x1", r.x1},           {"x2", r.x2},
                                                 {"x3", r.x3},               {"x4", r.x4},           {"d1hat", r.d1hat},
                                                 {"d2hat", r.d2hat},         {"S", r.S},             {"u_cmd", r.u_cmd},
-                                                {"u_out", r.u_out}};
+                                                {"u_out", r.u_out},         {"road_cmd", r.road_cmd}};
     for (const auto& [name, v] : d) j[name] = bits<std::uint64_t>(v);
     j["latency_us"] = bits<std::uint32_t>(r.latency_us);
     j["compute_us"] = bits<std::uint32_t>(r.compute_us);
@@ -126,6 +128,60 @@ void spit(const std::string& path, const std::vector<char>& bytes) {
     std::ofstream(path, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
+std::uint32_t get_u32(const std::vector<char>& b, std::size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, &b[at], 4);
+    return v;
+}
+void put_u32(std::vector<char>& b, std::uint32_t v) {
+    const auto at = b.size();
+    b.resize(at + 4);
+    std::memcpy(&b[at], &v, 4);
+}
+void put_crc(std::vector<char>& b, std::size_t from) {
+    put_u32(b, crc32(&b[from], b.size() - from));
+}
+
+// A version-3 file as version 2 wrote it: header version 2 with the 168/136 sizes and the
+// layout without road_cmd, each tick cut to its first 168 bytes, every CRC made anew. The
+// file must be intact (written by write() above); false if it is not what that writes.
+bool to_version2(const std::vector<char>& v3, const std::string& header, std::vector<char>& out) {
+    nlohmann::json h = nlohmann::json::parse(header);
+    if (h.contains("tick_record")) {
+        auto& fields = h["tick_record"]["fields"];
+        if (fields.empty() || fields.back()["name"] != "road_cmd") return false;
+        fields.erase(fields.size() - 1);
+        h["tick_record"]["size"] = kTickRecordBytesV2;
+    }
+    const std::string json = h.dump();
+    out.assign(v3.begin(), v3.begin() + 8);
+    put_u32(out, 2);
+    put_u32(out, static_cast<std::uint32_t>(kTickRecordBytesV2));
+    put_u32(out, static_cast<std::uint32_t>(sizeof(EventRecord)));
+    put_u32(out, static_cast<std::uint32_t>(json.size()));
+    out.insert(out.end(), json.begin(), json.end());
+    put_crc(out, 8);
+    std::size_t at = 8 + 16 + header.size() + 4;
+    while (at < v3.size()) {
+        if (at + 16 > v3.size()) return false;
+        const std::uint32_t kind = get_u32(v3, at + 4), count = get_u32(v3, at + 8), len = get_u32(v3, at + 12);
+        const bool ticks = (kind & 0xFFFF) == static_cast<std::uint32_t>(BlockKind::Ticks);
+        const std::size_t rec = ticks ? sizeof(TickRecord) : sizeof(EventRecord);
+        const std::size_t keep = ticks ? kTickRecordBytesV2 : sizeof(EventRecord);
+        if (len != count * rec || at + 16 + len + 4 > v3.size()) return false;
+        const std::size_t start = out.size();
+        out.insert(out.end(), v3.begin() + static_cast<std::ptrdiff_t>(at), v3.begin() + static_cast<std::ptrdiff_t>(at + 12));
+        put_u32(out, static_cast<std::uint32_t>(count * keep));
+        for (std::size_t i = 0; i < count; ++i) {
+            const auto r = v3.begin() + static_cast<std::ptrdiff_t>(at + 16 + i * rec);
+            out.insert(out.end(), r, r + static_cast<std::ptrdiff_t>(keep));
+        }
+        put_crc(out, start + 4);
+        at += 16 + len + 4;
+    }
+    return true;
+}
+
 // What the C++ reader makes of the file.
 bool write_expected(const std::string& rec, const std::string& out) {
     RecordingReader r;
@@ -163,7 +219,8 @@ int main(int argc, char** argv) {
     const std::string header = small ? record_layout_json().dump()
                                      : recording_header(suspd::config::DaemonConfig{}, "sim").dump();
     const std::size_t n = small ? 6 : 1000, block = small ? 2 : 64;
-    const std::string clean = dir + "/clean.rec", corrupt = dir + "/corrupt.rec", torn = dir + "/torn.rec";
+    const std::string clean = dir + "/clean.rec", corrupt = dir + "/corrupt.rec", torn = dir + "/torn.rec",
+                      v2 = dir + "/v2.rec";
     if (!write(clean, header, n, block)) return 1;
     std::vector<char> bytes = slurp(clean);
     // The middle tick block's payload gets one byte flipped: its CRC fails, the reader resyncs.
@@ -182,7 +239,13 @@ int main(int argc, char** argv) {
     bytes = slurp(clean);
     bytes.resize(bytes.size() - 30);  // inside the last block
     spit(torn, bytes);
-    for (const std::string& f : {clean, corrupt, torn})
+    std::vector<char> old;
+    if (!to_version2(slurp(clean), header, old)) {
+        std::fprintf(stderr, "make_recordings: %s is not what this program writes\n", clean.c_str());
+        return 1;
+    }
+    spit(v2, old);
+    for (const std::string& f : {clean, corrupt, torn, v2})
         if (!write_expected(f, f.substr(0, f.size() - 4) + ".expected.json")) return 1;
     return 0;
 }

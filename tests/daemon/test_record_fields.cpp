@@ -27,6 +27,7 @@ TEST_CASE("the header's tick fields decode a TickRecord's bytes to its members",
     r.fault = FaultCause::Stall;
     r.saturated = 1;
     r.missed = 77;
+    r.road_cmd = -0.0125;
     unsigned char bytes[sizeof(TickRecord)];
     std::memcpy(bytes, &r, sizeof r);
     // Decode as a foreign reader would: only the header's JSON, no struct.
@@ -55,11 +56,33 @@ TEST_CASE("the header's tick fields decode a TickRecord's bytes to its members",
     REQUIRE(get("fault", std::uint8_t{}) == static_cast<std::uint8_t>(FaultCause::Stall));
     REQUIRE(get("saturated", std::uint8_t{}) == 1);
     REQUIRE(get("missed", std::uint32_t{}) == 77u);
-    REQUIRE(at("fault")["values"].size() == 11);
+    REQUIRE(get("road_cmd", double{}) == -0.0125);
+    REQUIRE(at("road_cmd")["unit"] == "m");
+    REQUIRE(at("road_cmd")["type"] == "float64");
+    REQUIRE(at("fault")["values"].size() == 12);
     REQUIRE(at("fault")["values"][10] == "stall");
+    REQUIRE(at("fault")["values"][11] == "road_following");
     REQUIRE(at("state")["values"] == nlohmann::json({"IDLE", "ARMED", "FAULT"}));
     REQUIRE(at("controller")["values"] == nlohmann::json({"passive", "smc", "smc-ndob"}));
-    REQUIRE(record_layout_json()["event_record"]["kinds"].size() == 6);
+    REQUIRE(record_layout_json()["event_record"]["kinds"].size() == 7);
+    REQUIRE(record_layout_json()["event_record"]["kinds"][6] == "experiment");
+}
+
+TEST_CASE("version 3's tick fields are version 2's with road_cmd appended", "[recording][fields]") {
+    // The reader widens a version-2 record by copying its 168 bytes: that is right only if
+    // every field but the last lies within them and road_cmd starts where they end.
+    REQUIRE(record_layout_json()["tick_record"]["size"] == 176);
+    const RecordField& last = tick_fields().back();
+    REQUIRE(last.name == "road_cmd");
+    REQUIRE(last.offset == kTickRecordBytesV2);
+    REQUIRE(last.offset + last.size == sizeof(TickRecord));
+    REQUIRE(kTickFieldCount == kTickFieldCountV2 + 1);
+    for (std::size_t i = 0; i < kTickFieldCountV2; ++i) {
+        INFO(tick_fields()[i].name);
+        REQUIRE(tick_fields()[i].offset + tick_fields()[i].size <= kTickRecordBytesV2);
+    }
+    // And the CSV column follows the table: the last one.
+    REQUIRE(csv_columns().back() == "road_cmd[m]");
 }
 
 TEST_CASE("the CSV columns are t[s], then the header's field names with their units", "[recording][fields]") {

@@ -43,7 +43,7 @@ Read read_all(const std::string& path) {
         a.offset = b.offset;
         a.kind = b.kind;
         const std::size_t n = b.kind == BlockKind::Ticks ? b.ticks.size() : b.events.size();
-        const std::size_t rec = b.kind == BlockKind::Ticks ? sizeof(TickRecord) : sizeof(EventRecord);
+        const std::size_t rec = b.kind == BlockKind::Ticks ? rd.file_tick_bytes() : sizeof(EventRecord);
         a.end = b.offset + 16 + n * rec + 4;
         a.first = b.kind == BlockKind::Ticks ? b.ticks.front().tick : b.events.front().tick;
         r.blocks.push_back(a);

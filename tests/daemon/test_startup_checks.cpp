@@ -66,7 +66,7 @@ TEST_CASE("startup/socket.group: an unknown group is named with its origin, an e
     cfg.socket.group = "no-such-group-suspd";
     CHECK_THAT(daemon::socket_group_problem(cfg),
                Catch::StartsWith(std::string(SUSPD_SOURCE_DIR) +
-                                 "/config/bench.yaml:67: socket.group \"no-such-group-suspd\": no such group"));
+                                 "/config/bench.yaml:82: socket.group \"no-such-group-suspd\": no such group"));
     cfg.socket.group = "";
     CHECK(daemon::socket_group_problem(cfg).empty());
 }

@@ -115,6 +115,10 @@ int f_write(ComediHandle h, unsigned s, unsigned chan, unsigned range, unsigned 
     if (foreign_lock(s)) return fail(EACCES);
     if (static_cast<int>(s) == kAoSub && g_fake.write_errno != 0) return fail(g_fake.write_errno);
     if (d->type == COMEDI_SUBD_COUNTER) return config_result(Fn::DataWrite, s) < 0 ? -1 : 1;
+    if (static_cast<int>(s) == kAoSub && chan < g_fake.ao_value.size()) {
+        g_fake.ao_value[chan] = data;
+        ++g_fake.ao_write_count[chan];
+    }
     return 1;
 }
 int f_gate(ComediHandle h, unsigned s, unsigned chan, unsigned gate, unsigned source) {
@@ -137,15 +141,29 @@ int f_insnlist(ComediHandle h, comedi_insnlist* list) {
     g_fake.record(Fn::InsnList, {ll(list->n_insns)});
     if (!valid(h)) return fail(EBADF);
     g_fake.last_list_n = list->n_insns;
-    for (unsigned i = 0; i < list->n_insns && i < g_fake.last_list.size(); ++i) g_fake.last_list[i] = list->insns[i];
+    for (unsigned i = 0; i < list->n_insns && i < g_fake.last_list.size(); ++i) {
+        g_fake.last_list[i] = list->insns[i];
+        g_fake.last_list_data[i] = list->insns[i].data != nullptr ? list->insns[i].data[0] : 0;
+    }
     if (g_fake.insn_errno != 0) return fail(g_fake.insn_errno);
     const unsigned done = g_fake.insn_short >= 0 ? static_cast<unsigned>(g_fake.insn_short) : list->n_insns;
     for (unsigned i = 0; i < done && i < list->n_insns; ++i) {
         const comedi_insn& in = list->insns[i];
         const FakeSubdevice* d = sub(in.subdev);
-        if (in.insn != INSN_READ || d == nullptr || in.n != 1) return fail(EINVAL);
+        if (d == nullptr || in.n != 1) return fail(EINVAL);
         if (foreign_lock(in.subdev)) return fail(EACCES);
         const unsigned chan = CR_CHAN(in.chanspec);
+        if (in.insn == INSN_WRITE) {  // an AO channel, as comedi_data_write would do it
+            if (d->type != COMEDI_SUBD_AO || static_cast<int>(chan) >= d->n_channels || in.data[0] > d->maxdata)
+                return fail(EINVAL);
+            if (g_fake.write_errno != 0) return fail(g_fake.write_errno);
+            if (chan < g_fake.ao_value.size()) {
+                g_fake.ao_value[chan] = in.data[0];
+                ++g_fake.ao_write_count[chan];
+            }
+            continue;
+        }
+        if (in.insn != INSN_READ) return fail(EINVAL);
         if (d->type == COMEDI_SUBD_AI && chan < g_fake.ai_code.size()) in.data[0] = g_fake.ai_code[chan];
         else if (d->type == COMEDI_SUBD_COUNTER && in.subdev >= 11 && in.subdev - 11 < g_fake.counter.size())
             in.data[0] = g_fake.counter[in.subdev - 11];

@@ -55,7 +55,7 @@ struct FakeComedi {
     int open_errno = 0;        // != 0: comedi_open fails with this errno
     int insn_errno = 0;        // != 0: comedi_do_insnlist fails (-1) with this errno
     int insn_short = -1;       // >= 0: comedi_do_insnlist completes only this many
-    int write_errno = 0;       // != 0: comedi_data_write on the AO subdevice fails
+    int write_errno = 0;       // != 0: an AO write (comedi_data_write, or an INSN_WRITE in a list) fails
     Fn fail_fn = Fn::Open;     // with fail_errno != 0: this counter set-up call fails
     int fail_errno = 0;
     int lock_errno = 0;        // != 0: comedi_lock fails with this errno
@@ -69,7 +69,10 @@ struct FakeComedi {
     std::size_t dropped = 0;   // calls not logged because the log was full
     int errno_value = 0;       // what last_errno() returns
     std::array<comedi_insn, 16> last_list{};  // the last instruction list, copied
+    std::array<lsampl_t, 16> last_list_data{};  // data[0] of each of its instructions as it was sent
     unsigned last_list_n = 0;
+    std::array<lsampl_t, 4> ao_value{};     // what each AO channel was last written (either way)
+    std::array<unsigned, 4> ao_write_count{};  // how many writes each AO channel got
     bool is_open = false;
 
     void reset();

@@ -1,6 +1,7 @@
 // check_channel_map: what the 6229 can serve, and the reasons given when it cannot.
 #include <catch2/catch.hpp>
 
+#include <limits>
 #include <string>
 
 #include "bench_map.hpp"
@@ -161,4 +162,102 @@ TEST_CASE("an index (Z) input on a position encoder is refused: it reloads the c
     CHECK_THAT(check_channel_map(m), Contains("wheel position: pfi_z 4"));
     m.wheel.counter.pfi_z = -2;
     CHECK_THAT(check_channel_map(m), Contains("wheel position: pfi_z -2 is not -1"));
+}
+
+namespace {
+ChannelMap with_servo() {
+    ChannelMap m = suspd::test::bench_map();
+    m.road_servo.enabled = true;  // the defaults: AO 1, 100 V/m, 0 V at rest, 0.04 m stroke
+    return m;
+}
+}  // namespace
+
+TEST_CASE("the road servo is checked only when wired, and the defaults are accepted", "[channel_map][servo]") {
+    ChannelMap m = suspd::test::bench_map();
+    REQUIRE_FALSE(m.road_servo.enabled);
+    m.road_servo.channel = 0;  // would clash with the valve, but no servo is wired
+    m.road_servo.volts_per_m = std::numeric_limits<double>::quiet_NaN();
+    CHECK(check_channel_map(m).empty());
+    CHECK(check_channel_map(with_servo()).empty());
+}
+
+TEST_CASE("the road servo's AO channel must exist and be its own", "[channel_map][servo]") {
+    ChannelMap m = with_servo();
+    m.road_servo.channel = 4;
+    CHECK_THAT(check_channel_map(m), Contains("road_servo: AO channel 4 does not exist (the card has AO 0..3)"));
+    CHECK(check_channel_map(m, 2, 32, 8).empty());
+    m.road_servo.channel = -1;
+    CHECK_THAT(check_channel_map(m), Contains("road_servo: AO channel -1 does not exist"));
+    m = with_servo();
+    m.road_servo.channel = 1;
+    CHECK_THAT(check_channel_map(m, 2, 32, 1), Contains("the card has AO 0..0"));
+    m.road_servo.channel = 0;
+    CHECK_THAT(check_channel_map(m),
+               Contains("road_servo: AO channel 0 is the valve's: the servo needs an AO channel of its own"));
+    m = with_servo();
+    m.road_servo.range = -1;
+    CHECK_THAT(check_channel_map(m), Contains("road_servo: AO range -1 is not a range index"));
+}
+
+TEST_CASE("the road servo's scale must keep the whole stroke inside the AO's +-10 V", "[channel_map][servo]") {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    ChannelMap m = with_servo();
+    m.road_servo.volts_per_m = 0.0;
+    CHECK_THAT(check_channel_map(m), Contains("road_servo: volts_per_m must be a finite, non-zero number"));
+    m.road_servo.volts_per_m = inf;
+    CHECK_THAT(check_channel_map(m), Contains("volts_per_m"));
+    m = with_servo();
+    m.road_servo.volts_per_m = -100.0;  // a drive wired the other way round is fine
+    CHECK(check_channel_map(m).empty());
+    m = with_servo();
+    m.road_servo.offset_v = nan;
+    CHECK_THAT(check_channel_map(m), Contains("road_servo: offset_v must be a finite voltage"));
+    m = with_servo();
+    for (double bad : {0.0, -0.01, nan}) {
+        m.road_servo.stroke_m = bad;
+        CHECK_THAT(check_channel_map(m), Contains("road_servo: stroke_m must be a positive number of metres"));
+    }
+    // 2 V + 200 V/m * 0.04 m = 10 V: at the limit; 2.5 V + 8 V = 10.5 V is beyond it, and so
+    // is -2.5 V (the limit is on |offset| + |scale| stroke: both ends of the stroke).
+    m = with_servo();
+    m.road_servo.volts_per_m = 200.0;
+    m.road_servo.offset_v = 2.0;
+    CHECK(check_channel_map(m).empty());
+    m.road_servo.offset_v = 2.5;
+    CHECK_THAT(check_channel_map(m), Contains("|offset_v| + |volts_per_m| * stroke_m = 10.5 V, beyond the AO's +-10 V"));
+    CHECK_THAT(check_channel_map(m), Contains("lower volts_per_m or stroke_m"));
+    m.road_servo.offset_v = -2.5;
+    CHECK_THAT(check_channel_map(m), Contains("10.5 V"));
+    m = with_servo();
+    m.road_servo.stroke_m = 0.2;  // 100 V/m * 0.2 m = 20 V
+    CHECK_THAT(check_channel_map(m), Contains("= 20 V, beyond"));
+}
+
+TEST_CASE("the road servo's limits must be positive (the following-error time and the ramp may be 0)",
+          "[channel_map][servo]") {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    struct Case {
+        double RoadServoChannel::*member;
+        double bad;
+        const char* message;
+    };
+    const Case cases[] = {
+        {&RoadServoChannel::max_velocity, 0.0, "road_servo: max_velocity must be a positive number of m/s (got 0)"},
+        {&RoadServoChannel::max_velocity, nan, "max_velocity"},
+        {&RoadServoChannel::max_acceleration, -2.0, "road_servo: max_acceleration must be a positive number of m/s^2 (got -2)"},
+        {&RoadServoChannel::ramp_s, -1.0, "road_servo: ramp_s must be a number of seconds >= 0 (got -1)"},
+        {&RoadServoChannel::ramp_s, nan, "ramp_s"},
+        {&RoadServoChannel::max_following_error, 0.0, "road_servo: max_following_error must be a positive number of metres"},
+        {&RoadServoChannel::following_error_s, -0.1, "road_servo: following_error_s must be a number of seconds >= 0"},
+    };
+    for (const Case& c : cases) {
+        ChannelMap m = with_servo();
+        m.road_servo.*c.member = c.bad;
+        CHECK_THAT(check_channel_map(m), Contains(c.message));
+    }
+    ChannelMap m = with_servo();
+    m.road_servo.ramp_s = 0.0;
+    m.road_servo.following_error_s = 0.0;
+    CHECK(check_channel_map(m).empty());
 }

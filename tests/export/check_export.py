@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """`suspd export` against the C++ reader: recordings made by make_recordings (clean, a
-corrupt block in the middle, a torn tail) exported with --csv, --mat and --events. The MAT
+corrupt block in the middle, a torn tail, the clean one as format version 2 wrote it)
+exported with --csv, --mat and --events. The MAT
 file as scipy.io.loadmat reads it holds every tick field in its documented class with the
 values of expected.json (floats bit for bit, NaN payloads included) and of the CSV; `t`,
 `units`, `header`, `events` and `tail` are as documented; the events CSV agrees. Then the
@@ -91,18 +92,29 @@ def event_times(ticks, t_ns, events, rate):
     return out
 
 
-for name in ("clean", "corrupt", "torn"):
+clean_fields = None
+for name in ("clean", "corrupt", "torn", "v2"):
     rec = os.path.join(work, name + ".rec")
     with open(os.path.join(work, name + ".expected.json")) as f:
         want = json.load(f)
     header = json.loads(want["header_json"])
     fields = header["tick_record"]["fields"]
+    if name == "clean":
+        clean_fields = fields
+    if name == "v2":
+        # A version-2 header lists no road_cmd; the export has the version-3 columns all the
+        # same, road_cmd 0 (expected.json holds what the C++ reader widened the ticks to).
+        check([f["name"] for f in fields] == [f["name"] for f in clean_fields][:-1] and
+              clean_fields[-1]["name"] == "road_cmd", "v2: its header lists version 3's fields but road_cmd")
+        check(all(w["road_cmd"] == 0 for w in want["ticks"]), "v2: the reader's road_cmd is not 0")
+        fields = clean_fields
     kinds = header["event_record"]["kinds"]
     out_csv, out_mat, out_ev = (os.path.join(work, name + s) for s in (".csv", ".mat", ".events.csv"))
     p = export(rec, "--csv", out_csv, "--mat", out_mat, "--events", out_ev)
     err = p.stderr.decode()
-    check(p.returncode == (0 if name == "clean" else 1), "%s: exit %d (%s)" % (name, p.returncode, err))
-    if name == "clean":
+    intact = name in ("clean", "v2")
+    check(p.returncode == (0 if intact else 1), "%s: exit %d (%s)" % (name, p.returncode, err))
+    if intact:
         check(err == "", "clean: stderr %r" % err)
     else:
         check("warning" in err and ("tail " + want["tail"]) in err, "%s: the warning names the tail: %r" % (name, err))

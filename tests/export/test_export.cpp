@@ -69,6 +69,7 @@ TickRecord make_tick(std::uint64_t i) {
     r.overruns = static_cast<std::uint32_t>(i / 3);
     r.saturated = static_cast<std::uint8_t>(i % 2);
     r.missed = i == 4 ? std::numeric_limits<std::uint32_t>::max() : 0;
+    r.road_cmd = i % 9 == 0 ? odd[(i / 9) % 8] : -0.02 + x * 1e-5;
     return r;
 }
 
@@ -177,6 +178,7 @@ TEST_CASE("export: every CSV value of every tick reads back as the reader's, und
     CHECK(head[12] == "acc[m/s^2]");
     CHECK(head[24] == "state[enum]");
     CHECK(head[29] == "saturated[flag]");
+    CHECK(head[31] == "road_cmd[m]");
     std::size_t row = 0, mismatches = 0;
     while (std::getline(in, line)) {
         REQUIRE(row < n);
@@ -281,7 +283,8 @@ TEST_CASE("export: export_mat writes a MAT v5 file, and says why it could not", 
     MatExportResult bad;
     CHECK_FALSE(export_mat(r2, rec.path + ".no-such-dir/x.mat", bad));
     CHECK(bad.error == "No such file or directory");
-    CHECK(mat_bytes_per_tick() == 8 + 8 + 8 + 2 * 4 + 4 * 4 + 15 * 8 + 4 * 1 + 4 + 1 + 4);
+    // t, tick, t_ns, counters, codes, 13 float64 fields + 2 float32 widened + road_cmd, enums, counts, flag.
+    CHECK(mat_bytes_per_tick() == 8 + 8 + 8 + 2 * 4 + 4 * 4 + 16 * 8 + 4 * 1 + 4 + 1 + 4);
     CHECK(mat_max_ticks() * mat_bytes_per_tick() < (std::uint64_t{1} << 31));
 }
 

@@ -1,6 +1,7 @@
-// libFuzzer target: any bytes as a daemon config, a scenario, a gains file and a plant file.
-// The input is written to a private directory next to links to the shipped bench.yaml and
-// gains/, so `extends: bench.yaml` and `gains_file: gains/paper.yaml` resolve as in config/.
+// libFuzzer target: any bytes as a daemon config, a scenario, a gains file, a plant file and
+// an experiment. The input is written to a private directory next to links to the shipped
+// bench.yaml and gains/, so `extends: bench.yaml` and `gains_file: gains/paper.yaml` resolve
+// as in config/ (an experiment's gains_file checks and loads the file it names).
 #include <unistd.h>
 
 #include <cstddef>
@@ -12,6 +13,7 @@
 
 #include "fuzz_support.hpp"
 #include "suspd/config/daemon_config.hpp"
+#include "suspd/config/experiment.hpp"
 #include "suspd/config/plant_file.hpp"
 #include "suspd/config/scenario.hpp"
 
@@ -55,5 +57,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     suspd_fuzz::expect_only_config_errors("load_scenario", [] { (void)load_scenario(g_input); });
     suspd_fuzz::expect_only_config_errors("load_gains_file", [] { (void)load_gains_file(g_input); });
     suspd_fuzz::expect_only_config_errors("load_plant_file", [] { (void)load_plant_file(g_input); });
+    suspd_fuzz::expect_only_config_errors("load_experiment", [] { (void)load_experiment(g_input); });
     return 0;
 }

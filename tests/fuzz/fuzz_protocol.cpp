@@ -2,6 +2,7 @@
 // dispatch() must answer every line with a reply (never throw, never crash); the stub
 // handler runs gains_set through the real override path, as the daemon's does, since a
 // socket line reached it before (an empty key crashed the daemon; a self-alias overflowed).
+// An experiment's file reaching the handler must have passed the protocol's path checks.
 #include <cstdint>
 #include <string>
 
@@ -34,6 +35,16 @@ public:
     Reply gains_load(const std::string&, const Origin&) override { return {}; }
     Reply record_start(const std::string&, const Origin&) override { return {}; }
     Reply record_stop(const Origin&) override { return {}; }
+    // The daemon opens the file it is given: that loader has its own target
+    // (fuzz_config_loader); here the request's checks (path(): no control characters, a
+    // bounded length) are what a line reaches.
+    Reply experiment_start(const std::string& file, const Origin&) override {
+        if (file.empty() || file.size() > 4095) std::abort();
+        for (const char c : file)
+            if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) std::abort();
+        return {true, "", {{"file", file}}};
+    }
+    Reply experiment_stop(const Origin&) override { return {}; }
 };
 
 }  // namespace

@@ -19,8 +19,10 @@ root=$tmp/root
   echo "-rwxr-xr-x ./usr/bin/suspd"
   echo "-rwxr-xr-x ./usr/bin/suspctl"
   echo "-rw-r--r-- ./etc/suspd/bench.yaml"
+  echo "-rw-r--r-- ./etc/suspd/sim.yaml"
   for f in "$src"/config/gains/*.yaml; do echo "-rw-r--r-- ./etc/suspd/gains/${f##*/}"; done
   for f in "$src"/config/scenarios/*; do echo "-rw-r--r-- ./usr/share/suspd/scenarios/${f##*/}"; done
+  for f in "$src"/config/experiments/*; do echo "-rw-r--r-- ./usr/share/suspd/experiments/${f##*/}"; done
   echo "-rw-r--r-- ./usr/share/suspd/report_figure.py"
   echo "-rw-r--r-- ./lib/systemd/system/suspd.service"
   echo "-rw-r--r-- ./lib/systemd/system/dev-comedi0.device.d/suspd.conf"
@@ -56,6 +58,7 @@ same systemd/90-suspd-comedi.rules lib/udev/rules.d/90-suspd-comedi.rules
 same systemd/suspd.sysusers usr/lib/sysusers.d/suspd.conf
 same systemd/suspd.tmpfiles usr/lib/tmpfiles.d/suspd.conf
 same config/bench.yaml etc/suspd/bench.yaml
+same config/sim.yaml etc/suspd/sim.yaml
 same config/bench.yaml usr/lib/suspd/config/bench.yaml
 same config/sim.yaml usr/lib/suspd/config/sim.yaml
 same bench/latency.sh usr/lib/suspd/bench/latency.sh

@@ -23,6 +23,8 @@ struct RecordingRig {
 
     explicit RecordingRig(std::vector<config::Override> sets = {}) {
         sets.push_back({"channels.zero_samples", "50"});
+        // The scenario's road plays by itself, so the plant moves without an experiment.
+        sets.insert(sets.begin(), {"sim.road", "scenario"});
         cfg = config::load_daemon_config(std::string(SUSPD_SOURCE_DIR) + "/config/sim.yaml", sets);
         daq = daemon::make_daq(cfg, "sim");
         daq->open(cfg.channels);

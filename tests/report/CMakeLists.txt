@@ -1,6 +1,7 @@
 # tests/report: `suspd report` (daemon/offline/src/report*.cpp, daemon/commands/report_command.cpp).
 # The command's source is compiled in too, so its exit statuses are checked in-process.
-suspd_test(test_report SOURCES test_report.cpp ${PROJECT_SOURCE_DIR}/daemon/commands/report_command.cpp
+suspd_test(test_report SOURCES test_report.cpp test_report_experiment.cpp
+           ${PROJECT_SOURCE_DIR}/daemon/commands/report_command.cpp
            LIBS suspd_offline suspd_service CLI11::CLI11 yaml-cpp LABELS unit)
 target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/daemon/commands ${PROJECT_SOURCE_DIR}/tests/daemon)
 # Debian's python3 (python3-matplotlib) draws the figure; without it the PNG checks are skipped.

@@ -1,15 +1,16 @@
 suspd_test(test_run SOURCES test_supervisor_faults.cpp test_live_gains.cpp test_daemon_config.cpp
-           test_loop_no_alloc.cpp test_loop_timing.cpp
+           test_loop_no_alloc.cpp test_loop_timing.cpp test_experiment_commands.cpp
            LIBS suspd_service suspd_offline LABELS unit)
 # Whole-process tests: the real daemon on the simulated bench, signalled from outside.
 suspd_test(test_daemon_process SOURCES test_daemon_process.cpp test_daemon_safety.cpp
-           test_daemon_startup.cpp test_record_start.cpp LIBS suspd_recording suspd_protocol LABELS process)
+           test_daemon_startup.cpp test_record_start.cpp test_daemon_experiment.cpp LIBS suspd_recording suspd_protocol LABELS process)
 target_compile_definitions(test_daemon_process PRIVATE SUSPD_BIN="$<TARGET_FILE:suspd>" SUSPCTL_BIN="$<TARGET_FILE:suspctl>")
 add_dependencies(test_daemon_process suspd suspctl)
 
-# The loop, the command path (LoopCommands -> lock-free mailbox -> loop), the snapshots
-# and the recorder under ThreadSanitizer: every library source built again with
-# -fsanitize=thread into one archive, so no uninstrumented suspd code hides a race.
+# The loop, the command path (LoopCommands -> lock-free mailbox -> loop), the snapshots,
+# an experiment's marks and report thread, and the recorder under ThreadSanitizer: every
+# library source built again with -fsanitize=thread into one archive, so no
+# uninstrumented suspd code hides a race.
 option(SUSPD_TSAN_TESTS "Build the ThreadSanitizer run of the daemon's threads" ON)
 if(SUSPD_TSAN_TESTS AND NOT SUSPD_SANITIZE)
   file(GLOB _tsan_src CONFIGURE_DEPENDS
@@ -24,13 +25,14 @@ if(SUSPD_TSAN_TESTS AND NOT SUSPD_SANITIZE)
     ${PROJECT_SOURCE_DIR}/daemon/service/include ${PROJECT_SOURCE_DIR}/daemon/offline/include
     ${PROJECT_SOURCE_DIR}/daemon/tuning/include)
   target_compile_definitions(suspd_tsan_all PUBLIC EIGEN_MAX_ALIGN_BYTES=16
-    SUSPD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" SUSPD_INSTALLED_CONFIG_DIR="/usr/share/suspd")
+    SUSPD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" SUSPD_INSTALLED_CONFIG_DIR="/usr/share/suspd"
+    SUSPD_INSTALLED_ETC_DIR="/etc/suspd")
   target_compile_options(suspd_tsan_all PUBLIC -fsanitize=thread -fno-omit-frame-pointer -O1 -g)
   target_link_options(suspd_tsan_all PUBLIC -fsanitize=thread)
   target_link_libraries(suspd_tsan_all PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json
     CLI11::CLI11 PkgConfig::COMEDI PkgConfig::MATIO PkgConfig::NLOPT ZLIB::ZLIB Threads::Threads)
   add_executable(test_run_tsan ${PROJECT_SOURCE_DIR}/tests/support/catch_main.cpp
-    ${PROJECT_SOURCE_DIR}/tests/support/no_alloc.cpp test_live_gains.cpp test_loop_no_alloc.cpp
+    ${PROJECT_SOURCE_DIR}/tests/support/no_alloc.cpp test_live_gains.cpp test_experiment_commands.cpp test_loop_no_alloc.cpp
     test_loop_timing.cpp ${PROJECT_SOURCE_DIR}/tests/socket/test_control_socket.cpp
     ${PROJECT_SOURCE_DIR}/tests/socket/test_socket_lanes.cpp ${PROJECT_SOURCE_DIR}/tests/replay/test_replay_daq.cpp)
   target_include_directories(test_run_tsan PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/socket)

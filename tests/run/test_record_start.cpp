@@ -73,7 +73,7 @@ TEST_CASE("a recording started over the socket has its own start time and the ga
     const nlohmann::json h = nlohmann::json::parse(rd.header_json());
     CHECK(h["gains"]["lambda"] == 17.0);
     CHECK(h["controller"] == "smc-ndob");
-    CHECK(h["tick_record"]["fields"].size() == 30);
+    CHECK(h["tick_record"]["fields"].size() == 31);
     CHECK(h["daq"]["ai"].size() >= 1);
     // Refreshed at record start, not the daemon's start-up time (ISO 8601 sorts as time does).
     CHECK(h["start_time"].get<std::string>() >= before);

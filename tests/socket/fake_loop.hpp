@@ -32,7 +32,8 @@ public:
                 {"recording", false}};
     }
 
-    // Calls so far, e.g. "arm", "controller smc", "gains_set eta=15 lambda=12", "gains_load /g.yaml".
+    // Calls so far, e.g. "arm", "controller smc", "gains_set eta=15 lambda=12", "gains_load /g.yaml",
+    // "experiment_start paper-exp-bump".
     std::vector<std::string> calls() const {
         std::lock_guard lock(m_);
         return calls_;
@@ -71,6 +72,10 @@ public:
         return call("record_start", " " + file, o);
     }
     Reply record_stop(const daemon::Origin& o) override { return call("record_stop", "", o); }
+    Reply experiment_start(const std::string& file, const daemon::Origin& o) override {
+        return call("experiment_start", " " + file, o);
+    }
+    Reply experiment_stop(const daemon::Origin& o) override { return call("experiment_stop", "", o); }
 
     // Make `method` take this long before answering (a slow disk, a stalled loop).
     void delay(const std::string& method, std::chrono::milliseconds d) {

@@ -14,8 +14,11 @@ using suspd::daemon::build_request;
 using suspd::daemon::dispatch;
 using suspd::daemon::encode_reply;
 using suspd::daemon::encode_request;
+using suspd::daemon::Origin;
 using suspd::daemon::parse_reply;
 using suspd::daemon::Reply;
+using suspd::daemon::request_lane;
+using suspd::daemon::RequestLane;
 using suspd::daemon::UsageError;
 using suspd::test::FakeLoop;
 using Calls = std::vector<std::string>;
@@ -53,12 +56,20 @@ TEST_CASE("dispatch calls the matching CommandHandler method for every command",
         CHECK(loop.calls() == Calls{"status"});
     }
     SECTION("commands without arguments") {
-        for (const char* cmd : {"arm", "disarm", "reset", "record_stop"}) {
+        for (const char* cmd : {"arm", "disarm", "reset", "record_stop", "experiment_stop"}) {
             const Reply r = dispatch(loop, json{{"cmd", cmd}}.dump());
             CHECK(r.ok);
             CHECK(r.error.empty());
         }
-        CHECK(loop.calls() == Calls{"arm", "disarm", "reset", "record_stop"});
+        CHECK(loop.calls() == Calls{"arm", "disarm", "reset", "record_stop", "experiment_stop"});
+    }
+    SECTION("experiment_start passes the name or path verbatim, and the origin") {
+        loop.answer("experiment_start", Reply{true, "", json{{"name", "paper-exp-bump"}, {"tick", 7}}});
+        const Reply r = dispatch(loop, R"({"cmd":"experiment_start","file":"paper-exp-bump"})", Origin{"uid 1000 pid 42"});
+        REQUIRE(r.ok);
+        CHECK(r.data == json{{"name", "paper-exp-bump"}, {"tick", 7}});
+        REQUIRE(dispatch(loop, R"({"cmd":"experiment_start","file":"/srv/exp/my run.yaml"})").ok);
+        CHECK(loop.calls() == Calls{"experiment_start paper-exp-bump", "experiment_start /srv/exp/my run.yaml"});
     }
     SECTION("controller passes the name") {
         REQUIRE(dispatch(loop, R"({"cmd":"controller","name":"smc"})").ok);
@@ -132,7 +143,7 @@ TEST_CASE("dispatch refuses malformed requests with a message naming what is wro
         CHECK(refusal(R"({"cmd":null})") == "field \"cmd\" must be a string, got null");
         CHECK(refusal(R"({"cmd":"fly"})") ==
               "unknown cmd \"fly\" (expected one of: status, arm, disarm, reset, controller, gains_set, "
-              "gains_load, record_start, record_stop)");
+              "gains_load, record_start, record_stop, experiment_start, experiment_stop)");
     }
     SECTION("an echoed name is cut to 64 bytes") {
         const std::string msg = refusal(json{{"cmd", std::string(100, 'x')}}.dump());
@@ -169,6 +180,71 @@ TEST_CASE("dispatch refuses malformed requests with a message naming what is wro
               "field \"file\" of cmd \"record_start\" must be a string, got boolean");
         CHECK(refusal(R"({"cmd":"record_start","file":""})") == "field \"file\" of cmd \"record_start\" must not be empty");
     }
+    SECTION("experiment_start: file missing, mistyped, empty, with control characters, too long") {
+        CHECK(refusal(R"({"cmd":"experiment_start"})") == "missing field \"file\" for cmd \"experiment_start\"");
+        CHECK(refusal(R"({"cmd":"experiment_start","file":["a"]})") ==
+              "field \"file\" of cmd \"experiment_start\" must be a string, got array");
+        CHECK(refusal(R"({"cmd":"experiment_start","file":null})") ==
+              "field \"file\" of cmd \"experiment_start\" must be a string, got null");
+        CHECK(refusal(R"({"cmd":"experiment_start","file":""})") ==
+              "field \"file\" of cmd \"experiment_start\" must not be empty");
+        // A NUL would cut the path short in open(2), past what the daemon checked.
+        const std::string control = "field \"file\" of cmd \"experiment_start\" must not contain control characters";
+        CHECK(refusal(R"({"cmd":"experiment_start","file":"a\u0000/etc/passwd"})") == control);
+        CHECK(refusal(R"({"cmd":"experiment_start","file":"a\nb"})") == control);
+        CHECK(refusal(R"({"cmd":"experiment_start","file":"a\u007fb"})") == control);
+        CHECK(refusal(json{{"cmd", "experiment_start"}, {"file", std::string(4096, 'x')}}.dump()) ==
+              "field \"file\" of cmd \"experiment_start\" is 4096 bytes long; at most 4095 allowed");
+        CHECK(refusal(R"({"cmd":"experiment_start","file":"a","controller":"smc"})") ==
+              "unexpected field \"controller\" for cmd \"experiment_start\"");
+        CHECK(refusal(R"({"cmd":"experiment_stop","now":true})") == "unexpected field \"now\" for cmd \"experiment_stop\"");
+    }
+    SECTION("experiment_start: the longest path allowed, and UTF-8, pass") {
+        FakeLoop loop;
+        CHECK(dispatch(loop, json{{"cmd", "experiment_start"}, {"file", std::string(4095, 'x')}}.dump()).ok);
+        CHECK(dispatch(loop, R"({"cmd":"experiment_start","file":"/srv/Prüfstand/exp.yaml"})").ok);
+        CHECK(loop.calls().size() == 2);
+    }
+}
+
+namespace {
+// A handler that knows nothing of experiments: the interface's defaults answer for it.
+class NoExperiments final : public suspd::daemon::CommandHandler {
+public:
+    Reply status() override { return {}; }
+    Reply arm(const Origin&) override { return {}; }
+    Reply disarm(const Origin&) override { return {}; }
+    Reply reset(const Origin&) override { return {}; }
+    Reply controller(const std::string&, const Origin&) override { return {}; }
+    Reply gains_set(const std::map<std::string, std::string>&, const Origin&) override { return {}; }
+    Reply gains_load(const std::string&, const Origin&) override { return {}; }
+    Reply record_start(const std::string&, const Origin&) override { return {}; }
+    Reply record_stop(const Origin&) override { return {}; }
+};
+}  // namespace
+
+TEST_CASE("a handler without experiments refuses them by default", "[socket][protocol]") {
+    NoExperiments h;
+    const Reply start = dispatch(h, R"({"cmd":"experiment_start","file":"paper-exp-bump"})");
+    CHECK_FALSE(start.ok);
+    CHECK(start.error == "experiments are not supported here");
+    const Reply stop = dispatch(h, R"({"cmd":"experiment_stop"})");
+    CHECK_FALSE(stop.ok);
+    CHECK(stop.error == "experiments are not supported here");
+}
+
+TEST_CASE("each request goes to its lane", "[socket][protocol]") {
+    CHECK(request_lane(R"({"cmd":"status"})") == RequestLane::Immediate);
+    CHECK(request_lane(R"({"cmd":"disarm"})") == RequestLane::LoopUrgent);
+    // Stopping an experiment brings the road home: as urgent as a disarm.
+    CHECK(request_lane(R"({"cmd":"experiment_stop"})") == RequestLane::LoopUrgent);
+    CHECK(request_lane(R"({"cmd":"arm"})") == RequestLane::Loop);
+    CHECK(request_lane(R"({"cmd":"gains_set","values":{"eta":1}})") == RequestLane::Loop);
+    // Starting one reads files and opens a recording.
+    CHECK(request_lane(R"({"cmd":"experiment_start","file":"x"})") == RequestLane::Files);
+    CHECK(request_lane(R"({"cmd":"record_start","file":"x"})") == RequestLane::Files);
+    CHECK(request_lane(R"({"cmd":"experiment"})") == RequestLane::Immediate);  // unknown: refused at once
+    CHECK(request_lane("not json") == RequestLane::Immediate);
 }
 
 TEST_CASE("replies are one line of JSON", "[socket][protocol]") {
@@ -207,13 +283,17 @@ TEST_CASE("suspctl's words become requests", "[socket][protocol]") {
     CHECK(build_request({"gains", "load", "g.yaml"}) == json{{"cmd", "gains_load"}, {"file", "g.yaml"}});
     CHECK(build_request({"record", "start", "/tmp/r.rec"}) == json{{"cmd", "record_start"}, {"file", "/tmp/r.rec"}});
     CHECK(build_request({"record", "stop"}) == json{{"cmd", "record_stop"}});
+    CHECK(build_request({"experiment", "start", "paper-exp-bump"}) ==
+          json{{"cmd", "experiment_start"}, {"file", "paper-exp-bump"}});
+    CHECK(build_request({"experiment", "start", "/srv/e.yaml"}) == json{{"cmd", "experiment_start"}, {"file", "/srv/e.yaml"}});
+    CHECK(build_request({"experiment", "stop"}) == json{{"cmd", "experiment_stop"}});
     CHECK(encode_request(build_request({"arm"})) == "{\"cmd\":\"arm\"}\n");
 }
 
 TEST_CASE("suspctl's bad words are usage errors", "[socket][protocol]") {
     const std::string list =
         "status, arm, disarm, reset, controller NAME, gains set KEY=VALUE..., gains load FILE, record start FILE, "
-        "record stop";
+        "record stop, experiment start FILE, experiment stop";
     CHECK(usage_error({}) == "no command given (expected " + list + ")");
     CHECK(usage_error({"fly"}) == "unknown command \"fly\" (expected " + list + ")");
     CHECK(usage_error({"arm", "now"}) == "\"arm\" takes no arguments");
@@ -230,13 +310,20 @@ TEST_CASE("suspctl's bad words are usage errors", "[socket][protocol]") {
     CHECK(usage_error({"record"}) == "\"record\" needs \"start FILE\" or \"stop\"");
     CHECK(usage_error({"record", "start"}) == "\"record start\" needs exactly one FILE");
     CHECK(usage_error({"record", "stop", "now"}) == "\"record stop\" takes no arguments");
+    CHECK(usage_error({"experiment"}) == "\"experiment\" needs \"start FILE\" or \"stop\"");
+    CHECK(usage_error({"experiment", "run", "x"}) == "\"experiment\" needs \"start FILE\" or \"stop\"");
+    CHECK(usage_error({"experiment", "start"}) == "\"experiment start\" needs exactly one FILE");
+    CHECK(usage_error({"experiment", "start", ""}) == "\"experiment start\" needs exactly one FILE");
+    CHECK(usage_error({"experiment", "start", "a", "b"}) == "\"experiment start\" needs exactly one FILE");
+    CHECK(usage_error({"experiment", "stop", "now"}) == "\"experiment stop\" takes no arguments");
 }
 
 TEST_CASE("every request suspctl builds is one the server accepts", "[socket][protocol]") {
     FakeLoop loop;
     const std::vector<std::vector<std::string>> all = {
         {"status"}, {"arm"}, {"disarm"}, {"reset"}, {"controller", "passive"}, {"gains", "set", "lambda=12", "eta=15"},
-        {"gains", "load", "/g.yaml"}, {"record", "start", "/r.rec"}, {"record", "stop"}};
+        {"gains", "load", "/g.yaml"}, {"record", "start", "/r.rec"}, {"record", "stop"},
+        {"experiment", "start", "paper-exp-sin"}, {"experiment", "stop"}};
     for (const auto& words : all) {
         std::string line = encode_request(build_request(words));
         REQUIRE(line.back() == '\n');
@@ -244,5 +331,6 @@ TEST_CASE("every request suspctl builds is one the server accepts", "[socket][pr
         CHECK(dispatch(loop, line).ok);
     }
     CHECK(loop.calls() == Calls{"status", "arm", "disarm", "reset", "controller passive", "gains_set eta=15 lambda=12",
-                                "gains_load /g.yaml", "record_start /r.rec", "record_stop"});
+                                "gains_load /g.yaml", "record_start /r.rec", "record_stop",
+                                "experiment_start paper-exp-sin", "experiment_stop"});
 }

@@ -108,3 +108,25 @@ TEST_CASE("record start: a recording.dir that does not exist is named", "[socket
     CHECK(recording_path(dir, "d/x.rec").ok());
     CHECK(fs::is_directory(t / "real/d"));
 }
+
+TEST_CASE("an experiment's own recording: its name and the UTC time, one plain file name",
+          "[socket][recording_path]") {
+    using suspd::daemon::experiment_recording_name;
+    const std::time_t t = 1718445296;  // 2024-06-15 09:54:56 UTC (date -u -d @1718445296)
+    CHECK(experiment_recording_name("paper-exp-bump", t) == "paper-exp-bump-20240615T095456Z.rec");
+    CHECK(experiment_recording_name("run_2.b", t) == "run_2.b-20240615T095456Z.rec");
+    // Separators, spaces, a leading dot and non-ASCII bytes become '_': nothing leaves the directory.
+    CHECK(experiment_recording_name("../etc/x y", t) == "_._etc_x_y-20240615T095456Z.rec");
+    CHECK(experiment_recording_name("\xc3\xbc", t) == "__-20240615T095456Z.rec");
+    CHECK(experiment_recording_name("", t) == "experiment-20240615T095456Z.rec");
+    CHECK(experiment_recording_name("e", t, 1) == "e-20240615T095456Z.rec");
+    CHECK(experiment_recording_name("e", t, 2) == "e-20240615T095456Z-2.rec");
+    CHECK(experiment_recording_name(std::string(300, 'a'), t) == std::string(128, 'a') + "-20240615T095456Z.rec");
+    // Whatever the name, recording_path takes it inside the directory.
+    TempDir d;
+    const std::string dir = d / "recs";
+    fs::create_directory(dir);
+    const auto r = recording_path(dir, experiment_recording_name("../../x", t));
+    REQUIRE(r.ok());
+    CHECK(fs::path(r.path).parent_path() == fs::path(dir));
+}

@@ -102,6 +102,64 @@ TEST_CASE("suspctl prints the reply's data and exits 0", "[socket][suspctl]") {
         const std::string want = (std::filesystem::current_path() / "g.yaml").string();
         CHECK(loop.calls() == Calls{"gains_load " + want});
     }
+    SECTION("experiment start: a NAME goes as it is, a path absolute (the caller's directory)") {
+        CHECK(suspctl(dir, {"--socket", server.path(), "experiment", "start", "paper-exp-bump"}).code == 0);
+        CHECK(suspctl(dir, {"--socket", server.path(), "experiment", "start", "mine/../exp.yaml"}).code == 0);
+        CHECK(suspctl(dir, {"--socket", server.path(), "experiment", "start", "exp.yml"}).code == 0);
+        CHECK(suspctl(dir, {"--socket", server.path(), "experiment", "start", "/srv/e.yaml"}).code == 0);
+        CHECK(suspctl(dir, {"--socket", server.path(), "experiment", "stop"}).code == 0);
+        const auto cwd = std::filesystem::current_path();
+        CHECK(loop.calls() == Calls{"experiment_start paper-exp-bump", "experiment_start " + (cwd / "exp.yaml").string(),
+                                    "experiment_start " + (cwd / "exp.yml").string(), "experiment_start /srv/e.yaml",
+                                    "experiment_stop"});
+    }
+    SECTION("status: a running experiment in a line on stderr, the JSON on stdout as it came") {
+        json data = FakeLoop::status_data();
+        data["experiment"] = {{"active", true},      {"name", "paper-exp-bump"}, {"segment", 2},
+                              {"segments", 3},       {"rep", 1},                 {"controller", "smc"},
+                              {"phase", "window"},   {"phase_progress", 0.25},   {"progress", 0.456},
+                              {"end", nullptr},      {"report", {{"state", "pending"}}}};
+        loop.answer("status", Reply{true, "", data});
+        const Run r = suspctl(dir, {"--socket", server.path(), "status"});
+        CHECK(r.code == 0);
+        CHECK(json::parse(r.out) == data);
+        CHECK(r.err == "experiment paper-exp-bump: segment 2/3, rep 1, smc, window 25%; progress 46%\n");
+    }
+    SECTION("status: an ended experiment says how, and where its report is") {
+        json data = FakeLoop::status_data();
+        data["experiment"] = {{"active", false},
+                              {"name", "e1"},
+                              {"end", {{"reason", "fault"}, {"fault", "road_following"}, {"segment", 2}}},
+                              {"report", {{"state", "done"}, {"files", {"/r/e1.txt", "/r/e1.png"}}}}};
+        loop.answer("status", Reply{true, "", data});
+        const Run r = suspctl(dir, {"--socket", server.path(), "status"});
+        CHECK(r.code == 0);
+        CHECK(r.err == "experiment e1 ended: fault (road_following) at segment 2; report done\n  /r/e1.txt\n  /r/e1.png\n");
+        data["experiment"]["report"] = {{"state", "failed"}, {"error", "no window in the recording"}};
+        loop.answer("status", Reply{true, "", data});
+        CHECK(suspctl(dir, {"--socket", server.path(), "status"}).err ==
+              "experiment e1 ended: fault (road_following) at segment 2; report failed: no window in the recording\n");
+    }
+    SECTION("status: a finished experiment without a report, and daemon data of surprising types") {
+        json data = FakeLoop::status_data();
+        data["experiment"] = {{"active", false}, {"name", "e2"}, {"end", {{"reason", "done"}, {"segment", 3}}},
+                              {"report", {{"state", "none"}}}};
+        loop.answer("status", Reply{true, "", data});
+        CHECK(suspctl(dir, {"--socket", server.path(), "status"}).err == "experiment e2 ended: done; report none\n");
+        data["experiment"] = {{"active", true}, {"name", 5}, {"segment", "x"}, {"phase_progress", nullptr}};
+        loop.answer("status", Reply{true, "", data});
+        const Run r = suspctl(dir, {"--socket", server.path(), "status"});
+        CHECK(r.code == 0);
+        CHECK(r.err == "experiment 5: segment x/?, rep ?, ?, ? ?%; progress ?%\n");
+    }
+    SECTION("status: no experiment run, nothing on stderr") {
+        json data = FakeLoop::status_data();
+        data["experiment"] = {{"active", false}, {"name", nullptr}, {"end", nullptr}};
+        loop.answer("status", Reply{true, "", data});
+        const Run r = suspctl(dir, {"--socket", server.path(), "status"});
+        CHECK(r.code == 0);
+        CHECK(r.err.empty());
+    }
     SECTION("SUSPD_SOCKET names the socket when --socket is not given") {
         const Run r = suspctl(dir, {"disarm"}, {"SUSPD_SOCKET=" + server.path()});
         CHECK(r.code == 0);
@@ -119,6 +177,11 @@ TEST_CASE("suspctl exits 1 on a refused request, with the reason on stderr", "[s
     CHECK(r.code == 1);
     CHECK(r.out.empty());
     CHECK(r.err == "suspctl: arm refused: fault latched (over-pressure); reset first\n");
+
+    loop.answer("experiment_start", Reply{false, "experiment x: it starts from IDLE (now ARMED): disarm first", nullptr});
+    const Run e = suspctl(dir, {"--socket", server.path(), "experiment", "start", "x"});
+    CHECK(e.code == 1);
+    CHECK(e.err == "suspctl: experiment_start refused: experiment x: it starts from IDLE (now ARMED): disarm first\n");
 
     loop.throw_on("gains_set", "gains.lambda: 0 is out of range [0.1, 1000]");
     const Run g = suspctl(dir, {"--socket", server.path(), "gains", "set", "lambda=0"});
@@ -139,6 +202,9 @@ TEST_CASE("suspctl exits 2 on usage errors and when it cannot reach the daemon",
         CHECK(suspctl(dir, {"--socket", dir / "none.sock", "fly"}).code == 2);                 // unknown command
         CHECK(suspctl(dir, {"--socket", dir / "none.sock", "controller"}).code == 2);          // NAME missing
         CHECK(suspctl(dir, {"--socket", dir / "none.sock", "gains", "frob"}).code == 2);       // bad subcommand
+        CHECK(suspctl(dir, {"--socket", dir / "none.sock", "experiment"}).code == 2);          // start or stop missing
+        CHECK(suspctl(dir, {"--socket", dir / "none.sock", "experiment", "start"}).code == 2); // FILE missing
+        CHECK(suspctl(dir, {"--socket", dir / "none.sock", "experiment", "stop", "x"}).code == 2);
         const Run r = suspctl(dir, {"--socket", dir / "none.sock", "gains", "set", "lambda"});
         CHECK(r.code == 2);
         CHECK(r.err == "suspctl: \"gains set\": \"lambda\" is not KEY=VALUE\n");

@@ -16,6 +16,19 @@ if(SUSPD_VM_TESTS)
     FILES $<TARGET_FILE:comedi_loopback_check>)
 endif()
 
+# The road servo's AO channel (issue 12) through suspd's own ComediDaq: valve on AO 0, servo on
+# AO 1, each write_outputs() read back through comedi_test's loopback. About 10 s under TCG
+# (the boot; the check itself takes milliseconds).
+if(TARGET suspd_drivers)
+  add_executable(road_servo_check road_servo_check.cpp)
+  target_link_libraries(road_servo_check PRIVATE suspd_drivers PkgConfig::COMEDI)
+  if(SUSPD_VM_TESTS)
+    suspd_vm_test(NAME vm_road_servo TIMEOUT 180
+      GUEST_COMMAND "road_servo_check"
+      FILES $<TARGET_FILE:road_servo_check>)
+  endif()
+endif()
+
 # The bench emulator for the closed-loop VM test. It needs the sim plant and roads and the
 # control metrics, which teammates may still be writing: build it only once their
 # implementations exist, so the smoke test never depends on them.

@@ -9,6 +9,9 @@
 // with its own message while the table and JSON still print. The daemon itself never links
 // any of it.
 //
+// An experiment's figure overlays its controllers, one window each, time from each window's
+// start (the paper's Figs. 10 and 11).
+//
 // The traces cross over as CSV files (t,acc,x1,rsd,rtf,zr,u: the columns of the sim trace)
 // in a private temporary directory, with a manifest naming them; at most 2 points per
 // decimation bucket each, so the files stay small whatever the recording's length.
@@ -22,6 +25,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "suspd/offline/report.hpp"
 
@@ -76,6 +82,28 @@ bool write_trace_csv(const fs::path& p, const Segment& g) {
     return std::fclose(f) == 0;
 }
 
+// The segments the figure shows of a report: every one with a trace; of an experiment, one
+// window per controller (its first completed one, else its first), overlaid.
+std::vector<std::size_t> drawn_segments(const RecordingReport& r) {
+    std::vector<std::size_t> out;
+    if (!r.experiment) {
+        for (std::size_t k = 0; k < r.segments.size(); ++k)
+            if (!r.segments[k].trace.empty()) out.push_back(k);
+        return out;
+    }
+    for (const ControllerSummary& c : r.experiment->controllers) {
+        std::optional<std::size_t> first, completed;
+        for (std::size_t k = 0; k < r.segments.size(); ++k) {
+            const Segment& g = r.segments[k];
+            if (g.controller != c.controller || g.trace.empty()) continue;
+            if (!first) first = k;
+            if (!completed && g.window && g.window->completed) completed = k;
+        }
+        if (completed || first) out.push_back(completed ? *completed : *first);
+    }
+    return out;
+}
+
 }  // namespace
 
 std::string figure_script_path() {
@@ -87,7 +115,17 @@ std::string figure_script_path() {
     }
     // The source tree this binary was built from (this file is daemon/offline/src/).
     const fs::path src = fs::path(__FILE__).parent_path().parent_path().parent_path().parent_path() / "sim" / kScript;
-    if (src.is_absolute() && is_file(src)) return src.string();
+    if (src.is_absolute()) return is_file(src) ? src.string() : std::string();
+    // A compiler cache may have made __FILE__ relative to the build directory this was
+    // compiled in (ccache's base_dir): one of the binary's parent directories, in a build tree.
+    if (!ec) {
+        fs::path dir = exe.parent_path();
+        for (int up = 0; up < 4 && !dir.empty(); ++up, dir = dir.parent_path()) {
+            const fs::path p = (dir / src).lexically_normal();
+            if (is_file(p)) return p.string();
+            if (dir == dir.root_path()) break;
+        }
+    }
     return {};
 }
 
@@ -105,19 +143,32 @@ FigureResult write_figure(const std::vector<RecordingReport>& rs, const std::str
     }
     nlohmann::ordered_json man;
     man["title"] = "suspd report";
+    man["time_from"] = "each segment's start";
     nlohmann::ordered_json traces = nlohmann::ordered_json::array();
+    const bool one = rs.size() == 1;
     for (std::size_t i = 0; i < rs.size(); ++i) {
-        for (std::size_t k = 0; k < rs[i].segments.size(); ++k) {
+        for (const std::size_t k : drawn_segments(rs[i])) {
             const Segment& g = rs[i].segments[k];
-            if (g.trace.empty()) continue;
             const std::string name = "seg-" + std::to_string(i + 1) + "-" + std::to_string(k + 1) + ".csv";
             if (!write_trace_csv(fs::path(dir.path) / name, g)) {
                 res.message = "cannot write a trace into the temporary directory";
                 return res;
             }
             char label[256];
-            std::snprintf(label, sizeof label, "%zu.%zu %s (%.1f-%.1f s)", i + 1, k + 1, g.controller.c_str(), g.t0, g.t1);
+            if (g.window)
+                std::snprintf(label, sizeof label, "%s%s (segment %d, repetition %d%s)",
+                              one ? "" : (std::to_string(i + 1) + ": ").c_str(), g.controller.c_str(), g.window->n,
+                              g.window->rep, g.window->completed ? "" : ", cut short");
+            else
+                std::snprintf(label, sizeof label, "%zu.%zu %s (%.1f-%.1f s)", i + 1, k + 1, g.controller.c_str(),
+                              g.t0, g.t1);
             traces.push_back({{"label", label}, {"controller", g.controller}, {"recording", i + 1}, {"csv", name}});
+        }
+        if (const auto& e = rs[i].experiment) {
+            man["time_from"] = "each window's start";
+            man["colour_by"] = "controller";  // one trace each: the paper's figures' styles
+            if (one)
+                man["title"] = "experiment " + (e->name.empty() ? std::string("(unnamed)") : e->name) + ", road " + e->road;
         }
     }
     if (traces.empty()) man["title"] = "suspd report: no armed segment";  // empty panels, still a figure

@@ -12,10 +12,14 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kCommandList =
-    "status, arm, disarm, reset, controller, gains_set, gains_load, record_start, record_stop";
+    "status, arm, disarm, reset, controller, gains_set, gains_load, record_start, record_stop, "
+    "experiment_start, experiment_stop";
 constexpr const char* kUsageList =
     "status, arm, disarm, reset, controller NAME, gains set KEY=VALUE..., gains load FILE, "
-    "record start FILE, record stop";
+    "record start FILE, record stop, experiment start FILE, experiment stop";
+
+// Longest experiment file the daemon is asked to open (PATH_MAX on Linux, with its NUL).
+constexpr std::size_t kMaxPathBytes = 4095;
 
 // A client's string echoed in a message, quoted and cut to a readable length (on a UTF-8
 // character boundary, so the reply stays valid UTF-8).
@@ -65,6 +69,27 @@ public:
         }
         std::string value = it->get<std::string>();
         if (value.empty()) error = "field " + in_quotes(field) + " of cmd " + in_quotes(cmd_) + " must not be empty";
+        return value;
+    }
+
+    // A required string field the daemon opens as a file: text() and, since a NUL would cut
+    // the name short in open(2) past what was checked, no control characters; no longer
+    // than a path can be.
+    std::string path(const char* field, std::string& error) const {
+        std::string value = text(field, error);
+        if (!error.empty()) return value;
+        const std::string what = "field " + in_quotes(field) + " of cmd " + in_quotes(cmd_);
+        if (value.size() > kMaxPathBytes) {
+            error = what + " is " + std::to_string(value.size()) + " bytes long; at most " +
+                    std::to_string(kMaxPathBytes) + " allowed";
+            return value;
+        }
+        for (const char c : value) {
+            if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+                error = what + " must not contain control characters";
+                break;
+            }
+        }
         return value;
     }
 
@@ -137,6 +162,7 @@ Reply dispatch_object(CommandHandler& loop, const json& j, const Origin& from) {
         {"disarm", &CommandHandler::disarm},
         {"reset", &CommandHandler::reset},
         {"record_stop", &CommandHandler::record_stop},
+        {"experiment_stop", &CommandHandler::experiment_stop},
     };
     if (cmd == "status") {
         if (error = req.unexpected({}); !error.empty()) return refuse(error);
@@ -164,6 +190,12 @@ Reply dispatch_object(CommandHandler& loop, const json& j, const Origin& from) {
         if (!error.empty()) return refuse(error);
         if (cmd == "gains_load") return call(cmd, [&] { return loop.gains_load(file, from); });
         return call(cmd, [&] { return loop.record_start(file, from); });
+    }
+    if (cmd == "experiment_start") {
+        if (error = req.unexpected({"file"}); !error.empty()) return refuse(error);
+        const std::string file = req.path("file", error);
+        if (!error.empty()) return refuse(error);
+        return call(cmd, [&] { return loop.experiment_start(file, from); });
     }
     return refuse("unknown cmd " + in_quotes(cmd) + " (expected one of: " + kCommandList + ")");
 }
@@ -256,6 +288,15 @@ nlohmann::json build_request(const std::vector<std::string>& words) {
         }
         throw UsageError("\"record\" needs \"start FILE\" or \"stop\"");
     }
+    if (w0 == "experiment") {
+        const std::string sub = nargs >= 1 ? words[1] : std::string();
+        if (sub == "start") return json{{"cmd", "experiment_start"}, {"file", one_file("experiment start")}};
+        if (sub == "stop") {
+            if (nargs != 1) throw UsageError("\"experiment stop\" takes no arguments");
+            return json{{"cmd", "experiment_stop"}};
+        }
+        throw UsageError("\"experiment\" needs \"start FILE\" or \"stop\"");
+    }
     throw UsageError("unknown command " + in_quotes(w0) + " (expected " + kUsageList + ")");
 }
 
@@ -286,9 +327,12 @@ RequestLane request_lane(const std::string& line) noexcept {
         const auto it = j.find("cmd");
         if (it == j.end() || !it->is_string()) return RequestLane::Immediate;
         const std::string& cmd = it->get_ref<const std::string&>();
-        if (cmd == "disarm") return RequestLane::LoopUrgent;
+        // Stopping an experiment brings the road home: it goes first, as a disarm does.
+        if (cmd == "disarm" || cmd == "experiment_stop") return RequestLane::LoopUrgent;
         if (cmd == "arm" || cmd == "reset" || cmd == "controller" || cmd == "gains_set") return RequestLane::Loop;
-        if (cmd == "gains_load" || cmd == "record_start" || cmd == "record_stop") return RequestLane::Files;
+        // An experiment's start reads its file (and a gains file) and opens a recording.
+        if (cmd == "gains_load" || cmd == "record_start" || cmd == "record_stop" || cmd == "experiment_start")
+            return RequestLane::Files;
         return RequestLane::Immediate;  // status, and unknown commands (refused at once)
     } catch (...) {
         return RequestLane::Immediate;

@@ -24,6 +24,7 @@ const char* to_string(FaultCause c) noexcept {
         case FaultCause::ValveSaturated: return "valve_saturated";
         case FaultCause::Controller: return "controller";
         case FaultCause::Stall: return "stall";
+        case FaultCause::RoadFollowing: return "road_following";
     }
     return "?";
 }

@@ -36,6 +36,11 @@ Pipeline::Pipeline(drivers::Daq& daq, const drivers::ChannelMap& map, const Pipe
       est_(spec.estimator, 1.0 / spec.rate_hz),
       sup_(spec.supervisor, spec.rate_hz),
       tick_(daq, units_, est_, sup_, spec.zero) {
+    if (map.road_servo.enabled && daq.has_road_servo()) {
+        road_.emplace(map.road_servo, spec.rate_hz);
+        tick_.set_road(&*road_);
+        sup_.set_road_servo(map.road_servo, spec.rate_hz);
+    }
     const control::ValveRange valve{map.valve.v_min, map.valve.v_max, map.valve.bias_v};
     for (std::size_t k = 0; k < owned_.size(); ++k)
         owned_[k] = control::make_controller(static_cast<control::ControllerKind>(k), spec.model, valve, spec.gains,

@@ -21,7 +21,17 @@ RtLoop::RtLoop(Pipeline& pipe, TickSink* sink, Clock& clock, const RtLoopOptions
       sink_(sink),
       clock_(clock),
       opt_(opt),
-      timer_(clock, static_cast<std::int64_t>(1e9 / opt.rate_hz + 0.5)) {}
+      timer_(clock, static_cast<std::int64_t>(1e9 / opt.rate_hz + 0.5)) {
+    experiment_.set_mark_sink(&RtLoop::push_mark, this);
+}
+
+void RtLoop::push_mark(void* self, std::uint64_t tick, const char* text) noexcept {
+    auto* loop = static_cast<RtLoop*>(self);
+    LoopMark m;
+    m.tick = tick;
+    std::strncpy(m.text, text, sizeof m.text - 1);
+    if (!loop->marks_.try_push(m)) loop->mark_drops_.fetch_add(1, std::memory_order_relaxed);
+}
 
 RtLoop::~RtLoop() {
     request_stop();
@@ -94,8 +104,10 @@ void RtLoop::one_tick(const TickTiming& tt, std::int64_t woke) noexcept {
     LoopCommand cmd;
     while (commands_.try_pop(cmd))
         if (claim(cmd.id)) apply(cmd, tick_no_);
+    experiment_.before_tick(pipe_, tick_no_);
 
     TickRecord rec = pipe_.tick().run(tick_no_, tt.deadline_ns, timer_.consecutive_overruns(), tt.missed);
+    experiment_active_.store(experiment_.active(), std::memory_order_release);
     if (!zeroed_.load(std::memory_order_relaxed) && pipe_.tick().zeroed()) {
         zeroed_.store(true, std::memory_order_release);
         if (opt_.arm_when_ready) pipe_.tick().arm(nullptr);
@@ -117,9 +129,31 @@ void RtLoop::one_tick(const TickTiming& tt, std::int64_t woke) noexcept {
     if (sink_ != nullptr) sink_->push(rec);
 }
 
+void RtLoop::ramp_road_home() noexcept {
+    // A road plate away from rest is brought home before the loop lets go of it: disarmed
+    // ticks (valve safe) while the shaper ramps it in, at most its worst-case time.
+    const RoadShaper* road = pipe_.road();
+    if (road == nullptr) return;
+    for (long n = road->home_ticks(); n > 0 && !road->at_rest(); --n) {
+        const TickTiming tt = timer_.wait_next();
+        pipe_.tick().disarm();
+        TickRecord rec = pipe_.tick().run(tick_no_, tt.deadline_ns, 0, tt.missed);
+        if (sink_ != nullptr) sink_->push(rec);
+        ++tick_no_;
+        ticks_.store(tick_no_, std::memory_order_release);
+    }
+}
+
 void RtLoop::last_tick() noexcept {
-    // Every way out of the loop leaves the valve at its safe voltage. One last tick,
-    // disarmed, writes it through the normal path, so the recording ends on it.
+    // Every way out of the loop leaves the valve at its safe voltage and the road at rest.
+    // A running experiment ends ("stopped"), the road ramps home, then one last tick,
+    // disarmed, writes the safe voltage through the normal path, so the recording ends on it.
+    if (experiment_.active()) {
+        experiment_.request_stop();
+        experiment_.before_tick(pipe_, tick_no_);
+        experiment_active_.store(false, std::memory_order_release);
+    }
+    ramp_road_home();
     const TickTiming tt = timer_.wait_next();
     pipe_.tick().disarm();
     TickRecord rec = pipe_.tick().run(tick_no_, tt.deadline_ns, 0, tt.missed);
@@ -139,6 +173,12 @@ void RtLoop::apply(const LoopCommand& c, std::uint64_t tick) noexcept {
     LoopReply r;
     r.id = c.id;
     r.tick = tick;
+    if (experiment_.active() && (c.kind == LoopCommand::Kind::Arm || c.kind == LoopCommand::Kind::SelectController)) {
+        // The experiment arms and selects each segment's controller itself.
+        set_error(r, "an experiment is running: stop it first (experiment stop)");
+        replies_.try_push(r);
+        return;
+    }
     switch (c.kind) {
         case LoopCommand::Kind::Arm:
             r.ok = pipe_.tick().arm(nullptr);
@@ -149,11 +189,25 @@ void RtLoop::apply(const LoopCommand& c, std::uint64_t tick) noexcept {
                                                                 : "cannot arm now");
             break;
         case LoopCommand::Kind::Disarm:
+            if (experiment_.active()) {
+                // Between two segments the loop is not armed, but the experiment would arm
+                // the next one: a disarm ends the experiment, whenever it comes.
+                experiment_.request_stop("disarmed");
+                pipe_.tick().disarm();
+                r.ok = true;
+                break;
+            }
             r.ok = pipe_.tick().state() == LoopState::Armed;
             pipe_.tick().disarm();
             if (!r.ok) set_error(r, "not armed");
             break;
         case LoopCommand::Kind::Reset:
+            if (experiment_.active()) {
+                // The experiment ends on the FAULT at this tick's start (and records why); a
+                // reset before that would hide the cause.
+                set_error(r, "the experiment is ending on its FAULT: reset again in a moment");
+                break;
+            }
             r.ok = pipe_.tick().reset_fault();
             if (!r.ok) set_error(r, "not in FAULT");
             break;
@@ -164,6 +218,19 @@ void RtLoop::apply(const LoopCommand& c, std::uint64_t tick) noexcept {
             }
             pipe_.select(c.controller);
             r.ok = true;
+            break;
+        case LoopCommand::Kind::StartExperiment:
+            if (const char* why = experiment_.start(c.plan, pipe_, tick)) {
+                set_error(r, why);
+                break;
+            }
+            experiment_active_.store(true, std::memory_order_release);
+            r.ok = true;
+            break;
+        case LoopCommand::Kind::StopExperiment:
+            r.ok = experiment_.active();
+            experiment_.request_stop();
+            if (!r.ok) set_error(r, "no experiment is running");
             break;
         case LoopCommand::Kind::SetGains:
             // Validated off the loop; while armed, only a moderate step (armed_gain_step).
@@ -190,6 +257,9 @@ void RtLoop::fill_snapshot(LoopSnapshot& s) const noexcept {
     s.missed = timer_.missed_slots();
     s.drops = sink_ != nullptr ? sink_->drops() : 0;
     s.u_out = pipe_.daq().last_written();
+    s.road_cmd = pipe_.daq().last_road();
+    s.road_servo = pipe_.road() != nullptr;
+    s.experiment = experiment_.progress();
 }
 
 LoopSnapshot RtLoop::final_snapshot() const {

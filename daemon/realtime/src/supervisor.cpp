@@ -25,7 +25,16 @@ FaultCause Supervisor::check_gap(std::uint32_t missed, bool armed) noexcept {
     return armed && long_gap(missed) ? FaultCause::Stall : FaultCause::None;
 }
 
+void Supervisor::set_road_servo(const drivers::RoadServoChannel& s, double rate_hz) noexcept {
+    const long n = ticks_of(s.following_error_s, rate_hz);
+    follow_limit_ = s.enabled && n > 0 && s.max_following_error > 0.0 ? s.max_following_error : 0.0;
+    follow_limit_ticks_ = static_cast<int>(n);
+    follow_lag_s_ = std::isfinite(s.lag_s) && s.lag_s > 0.0 ? s.lag_s : 0.0;
+    follow_ticks_ = 0;
+}
+
 void Supervisor::reset() noexcept {
+    follow_ticks_ = 0;
     same_acc_ticks_ = 0;
     saturated_ticks_ = 0;
     daq_errors_ = 0;
@@ -43,6 +52,15 @@ FaultCause Supervisor::check(const SupervisorInput& in) noexcept {
     for (double v : vals)
         if (!std::isfinite(v)) return FaultCause::NonFinite;
     if (!in.controller_ok) return FaultCause::Controller;
+    // A drive that is stalled, jammed or unpowered leaves the plate behind its command. A
+    // healthy one lags a moving command by about lag_s (2 zeta / wn for a second-order
+    // position loop), so the allowance grows with the command's speed, and only an error
+    // held this long counts. Judged even with the limits off: it is the drive's protection.
+    if (in.road_servo && follow_limit_ > 0.0) {
+        const double allowed = follow_limit_ + follow_lag_s_ * std::fabs(in.road_velocity);
+        follow_ticks_ = std::fabs(e.x_road - in.road_cmd) > allowed ? follow_ticks_ + 1 : 0;
+        if (follow_ticks_ >= follow_limit_ticks_) return FaultCause::RoadFollowing;
+    }
     if (!lim_.enabled) return FaultCause::None;
 
     // A code at either rail means the signal left the converter's range: its value is unknown.
@@ -60,7 +78,6 @@ FaultCause Supervisor::check(const SupervisorInput& in) noexcept {
     if (std::fabs(e.acc) > lim_.acc_limit) return FaultCause::Acceleration;
     if (in.consecutive_overruns >= static_cast<std::uint32_t>(lim_.max_consecutive_overruns))
         return FaultCause::Overruns;
-
     if (in.armed) {
         // A live IEPE accelerometer carries noise: an identical code for this long is a dead chain.
         if (in.raw != nullptr && in.slots != nullptr) {

@@ -1,5 +1,7 @@
 #include "suspd/realtime/tick.hpp"
 
+#include <limits>
+
 namespace suspd::daemon {
 
 Tick::Tick(drivers::Daq& daq, drivers::Units& units, control::StateEstimator& est, Supervisor& sup,
@@ -110,16 +112,30 @@ void Tick::supervise(drivers::Status st, const control::ControlOutput& out, bool
     in.controller_ok = ok;
     in.saturated = out.saturated;
     in.consecutive_overruns = rec_.overruns;
+    in.road_servo = road_ != nullptr;
+    in.road_cmd = daq_.last_road();
+    in.road_velocity = road_ != nullptr ? road_->velocity() : 0.0;
     const FaultCause cause = sup_.check(in);
     if (cause != FaultCause::None) latch(cause);
 }
 
 void Tick::write(const control::ControlOutput& out) noexcept {
     const bool drive = state_ == LoopState::Armed;
-    const drivers::Status wst = drive ? daq_.write(out.u_cmd) : daq_.safe();
+    drivers::Status wst;
+    if (road_ != nullptr) {
+        // Both outputs in one write. Out of ARMED the road heads home and the valve goes
+        // safe: a non-finite valve command is the safe voltage, not slew-limited (ValveStage).
+        const double road = road_->step(drive ? road_target_ : 0.0);
+        const double valve = drive ? out.u_cmd : std::numeric_limits<double>::quiet_NaN();
+        wst = daq_.write_outputs(valve, road);
+    } else {
+        wst = drive ? daq_.write(out.u_cmd) : daq_.safe();
+    }
     if (wst != drivers::Status::Ok) {
         latch(FaultCause::DaqError);
         daq_.safe();  // one more try: the valve must not keep the last command
+        // The card kept the last road command it took: the next one starts from there.
+        if (road_ != nullptr) road_->hold(daq_.last_road());
     }
 }
 
@@ -153,6 +169,7 @@ const TickRecord& Tick::run(std::uint64_t tick, std::int64_t t_ns, std::uint32_t
     r.S = out.S;
     r.u_cmd = was_armed ? out.u_cmd : daq_.last_written();
     r.u_out = daq_.last_written();
+    r.road_cmd = daq_.last_road();
     r.saturated = was_armed && out.saturated ? 1 : 0;
     r.state = state_;
     r.controller = selected_ != nullptr ? static_cast<std::uint8_t>(selected_->kind()) : 0;

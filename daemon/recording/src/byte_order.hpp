@@ -27,9 +27,10 @@ inline std::uint32_t get_u32(const unsigned char* p) noexcept {
 
 inline std::string errno_text(int err) { return std::error_code(err, std::generic_category()).message(); }
 
-inline std::size_t record_size(BlockKind k) noexcept {
+// A known kind's record size in a file whose tick records are tick_bytes long (0: unknown kind).
+inline std::size_t record_size(BlockKind k, std::size_t tick_bytes) noexcept {
     switch (k) {
-        case BlockKind::Ticks: return sizeof(TickRecord);
+        case BlockKind::Ticks: return tick_bytes;
         case BlockKind::Events: return sizeof(EventRecord);
     }
     return 0;

@@ -51,6 +51,7 @@ constexpr std::array<RecordField, kTickFieldCount> kTick = {
     SUSPD_FIELD(TickRecord, controller, "enum"),  SUSPD_FIELD(TickRecord, fault, "enum"),
     SUSPD_FIELD(TickRecord, daq_status, "enum"),  SUSPD_FIELD(TickRecord, overruns, "count"),
     SUSPD_FIELD(TickRecord, saturated, "flag"),   SUSPD_FIELD(TickRecord, missed, "count"),
+    SUSPD_FIELD(TickRecord, road_cmd, "m"),
 };
 
 constexpr std::array<RecordField, 3> kEvent = {
@@ -95,17 +96,22 @@ static_assert(initializer_count<EventRecord>() == 2 + 7 + EventRecord::kTextSize
 static_assert(tiled_bytes(kTick, sizeof(TickRecord)) == sizeof(TickRecord) - 3, "rows out of order or overlapping");
 static_assert(kEvent[2].offset + kEvent[2].size == sizeof(EventRecord));
 
-// The layout format version 2 stands for, written out: if this fires, TickRecord moved
-// a field, and kFormatVersion must be bumped (see recording.hpp).
-constexpr std::size_t kVersion2Offsets[kTickFieldCount] = {0,   8,   16,  20,  24,  28,  32,  36,  40,  48,
+// The layout format version 3 stands for, written out: if this fires, TickRecord moved
+// a field, and kFormatVersion must be bumped (see recording.hpp). Version 2 is the same
+// rows without the last (road_cmd at 168): the reader widens its records on that promise.
+constexpr std::size_t kVersion3Offsets[kTickFieldCount] = {0,   8,   16,  20,  24,  28,  32,  36,  40,  48,
                                                            56,  64,  72,  80,  88,  96,  104, 112, 120, 128,
-                                                           136, 144, 148, 152, 153, 154, 155, 156, 160, 164};
-constexpr bool matches_version2() {
+                                                           136, 144, 148, 152, 153, 154, 155, 156, 160, 164,
+                                                           168};
+constexpr bool matches_version3() {
     for (std::size_t i = 0; i < kTickFieldCount; ++i)
-        if (kTick[i].offset != kVersion2Offsets[i]) return false;
+        if (kTick[i].offset != kVersion3Offsets[i]) return false;
     return true;
 }
-static_assert(kFormatVersion == 2 && matches_version2(), "TickRecord layout changed: bump kFormatVersion");
+static_assert(kFormatVersion == 3 && matches_version3(), "TickRecord layout changed: bump kFormatVersion");
+static_assert(kTick[kTickFieldCount - 1].offset == kTickRecordBytesV2 &&
+                  kTick[kTickFieldCount - 2].offset + kTick[kTickFieldCount - 2].size == kTickRecordBytesV2,
+              "version 2's record must be version 3's without its last row");
 
 // The names of an enum's codes 0, 1, ... up to the first its to_string does not know.
 template <class E, class F>

@@ -9,6 +9,7 @@
 #include <bit>
 #include <cerrno>
 #include <charconv>
+#include <cstddef>
 #include <cstring>
 #include <ostream>
 #include <system_error>
@@ -19,8 +20,10 @@ namespace suspd::daemon {
 // pins the layout the format version stands for. If one of these fires, TickRecord
 // changed: bump kFormatVersion (old files then refuse to open instead of misreading).
 static_assert(std::endian::native == std::endian::little, "the format is little-endian");
-static_assert(sizeof(TickRecord) == 168, "TickRecord layout changed: bump kFormatVersion");
+static_assert(kFormatVersion == 3 && sizeof(TickRecord) == 176, "TickRecord layout changed: bump kFormatVersion");
 static_assert(sizeof(EventRecord) == 136);
+// Version 2 is read by widening: its 168-byte record must be exactly what precedes road_cmd.
+static_assert(offsetof(TickRecord, road_cmd) == kTickRecordBytesV2, "version 2's record is no longer a prefix");
 
 // CRC-32 by zlib (the same IEEE polynomial and convention, crc32(0, ...) of "123456789" is
 // 0xCBF43926): a byte-wise table made reading a recording CRC-bound (84 % of a replay's
@@ -62,6 +65,7 @@ const char* to_string(EventKind k) noexcept {
         case EventKind::Fault: return "fault";
         case EventKind::RecordStart: return "record_start";
         case EventKind::RecordStop: return "record_stop";
+        case EventKind::Experiment: return "experiment";
     }
     return "unknown";
 }

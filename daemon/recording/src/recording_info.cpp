@@ -240,7 +240,9 @@ std::string info_text(const RecordingInfo& in) {
         o += '\n';
     };
     line("recording", printable(in.path));
-    std::string version = "format " + std::to_string(in.format_version) + ", suspd " + or_unknown(in.suspd_version);
+    std::string version = "format " + std::to_string(in.format_version);
+    if (in.format_version < kFormatVersion) version += " (older: no road_cmd, read as 0)";
+    version += ", suspd " + or_unknown(in.suspd_version);
     if (!in.build.empty()) version += " (" + printable(in.build) + ")";
     line("version", version);
     if (!in.header_json_ok) line("header", in.header_error);

@@ -37,6 +37,7 @@ RecordingReader& RecordingReader::operator=(RecordingReader&& other) noexcept {
     error_ = std::move(other.error_);
     header_json_ = std::move(other.header_json_);
     version_ = other.version_;
+    tick_bytes_ = other.tick_bytes_;
     offset_ = other.offset_;
     payload_ = std::move(other.payload_);
     window_ = std::move(other.window_);
@@ -71,6 +72,8 @@ bool RecordingReader::open(const std::string& path) {
     header_json_.clear();
     status_ = {};
     offset_ = 0;
+    version_ = 0;
+    tick_bytes_ = sizeof(TickRecord);
     // O_NONBLOCK: a FIFO given as a recording must not block the open until a writer comes.
     fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd_ < 0) {
@@ -103,18 +106,21 @@ bool RecordingReader::open_header() {
         return false;
     }
     version_ = get_u32(h + 8);
-    if (version_ != kFormatVersion) {
-        error_ = path_ + ": format version " + std::to_string(version_) + ", this build reads version " +
-                 std::to_string(kFormatVersion);
+    if (version_ < kOldestFormatVersion || version_ > kFormatVersion) {
+        error_ = path_ + ": format version " + std::to_string(version_) + ", this build reads versions " +
+                 std::to_string(kOldestFormatVersion) + " to " + std::to_string(kFormatVersion);
         return false;
     }
+    // Each version has its one tick size: version 2's is TickRecord's first 168 bytes.
+    const std::size_t want_tick = version_ == 2 ? kTickRecordBytesV2 : sizeof(TickRecord);
     const std::uint32_t tick_size = get_u32(h + 12), event_size = get_u32(h + 16);
-    if (tick_size != sizeof(TickRecord) || event_size != sizeof(EventRecord)) {
+    if (tick_size != want_tick || event_size != sizeof(EventRecord)) {
         error_ = path_ + ": record sizes " + std::to_string(tick_size) + "/" + std::to_string(event_size) +
-                 " differ from this build's " + std::to_string(sizeof(TickRecord)) + "/" +
-                 std::to_string(sizeof(EventRecord));
+                 " differ from format version " + std::to_string(version_) + "'s " + std::to_string(want_tick) +
+                 "/" + std::to_string(sizeof(EventRecord));
         return false;
     }
+    tick_bytes_ = want_tick;
     const std::uint32_t json_len = get_u32(h + 20);
     if (json_len > kMaxHeaderJsonBytes) {
         error_ = path_ + ": corrupt header (JSON length " + std::to_string(json_len) + ")";
@@ -144,7 +150,7 @@ bool RecordingReader::open_header() {
 
 // Judges a block header's 16 bytes: false (c.why says why) for a bad magic or an
 // impossible length; true with kind, count and bytes filled in otherwise.
-bool RecordingReader::parse_block_header(const unsigned char* h, Check& c) {
+bool RecordingReader::parse_block_header(const unsigned char* h, Check& c) const {
     if (get_u32(h) != kBlockMagic) {
         c.why = "bad block magic";
         return false;
@@ -152,11 +158,11 @@ bool RecordingReader::parse_block_header(const unsigned char* h, Check& c) {
     c.kind = static_cast<BlockKind>(get_u16(h + 4));
     c.count = get_u32(h + 8);
     c.bytes = get_u32(h + 12);
-    const std::size_t rec = record_size(c.kind);
+    const std::size_t rec = record_size(c.kind, tick_bytes_);
     // Known kinds must hold exactly count records; unknown (newer) kinds only a sane length.
     const bool length_ok = c.count <= kMaxBlockRecords &&
                            (rec != 0 ? std::uint64_t{c.bytes} == std::uint64_t{c.count} * rec
-                                     : c.bytes <= kMaxBlockRecords * sizeof(TickRecord));
+                                     : c.bytes <= kMaxBlockRecords * tick_bytes_);
     if (!length_ok) c.why = "impossible block length";
     return length_ok;
 }
@@ -248,7 +254,16 @@ bool RecordingReader::next_block(RecordingBlock& out) {
         if (c.kind == BlockKind::Ticks) {
             out.ticks.resize(c.count);
             // A verified block may hold no record: then data() may be null, and memcpy must not see it.
-            if (c.count != 0) std::memcpy(out.ticks.data(), payload_.data(), c.bytes);
+            if (tick_bytes_ == sizeof(TickRecord)) {
+                if (c.count != 0) std::memcpy(out.ticks.data(), payload_.data(), c.bytes);
+            } else {
+                // Version 2: each record is a prefix of TickRecord; the members it lacks
+                // keep TickRecord's defaults (road_cmd = 0).
+                for (std::uint32_t i = 0; i < c.count; ++i) {
+                    out.ticks[i] = TickRecord{};
+                    std::memcpy(&out.ticks[i], payload_.data() + std::size_t{i} * tick_bytes_, tick_bytes_);
+                }
+            }
             status_.ticks += c.count;
             return true;
         }

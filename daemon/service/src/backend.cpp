@@ -34,7 +34,9 @@ std::unique_ptr<drivers::Daq> make_daq(const config::DaemonConfig& cfg, const st
     config::ScenarioOptions opt;
     opt.plant_file = cfg.sim.plant_file;
     const config::Scenario sc = config::load_scenario(cfg.sim.scenario, opt);
-    const drivers::SimDaqConfig dc = config::sim_daq_config(sc, cfg.loop.rate_hz);
+    drivers::SimDaqConfig dc = config::sim_daq_config(sc, cfg.loop.rate_hz);
+    dc.servo = cfg.sim.servo;
+    dc.use_servo = cfg.sim.road == "servo";  // the road plate's drive, when the map has a road servo
     std::unique_ptr<sim::Road> road = config::make_road(sc.road);
     if (cfg.sim.repeat) road = sim::make_repeating_road(std::move(road), sc.duration);
     return std::make_unique<drivers::SimDaq>(dc, std::shared_ptr<const sim::Road>(std::move(road)));

@@ -152,6 +152,7 @@ Daemon::Daemon(const config::DaemonConfig& cfg, const DaemonOptions& opt)
     if (!opt_.record.empty() && !recorder_.start(opt_.record, header_))
         throw StartupError(kExitBadInput, "cannot record to " + opt_.record + ": " + recorder_.last_error());
     commands_ = std::make_unique<LoopCommands>(*loop_, recorder_, cfg_, header_);
+    commands_->set_report_maker(opt_.report_maker);
     try {
         socket_ = std::make_unique<ControlSocket>(cfg_.socket.path, *commands_, cfg_.socket.group);
         socket_->start();
@@ -228,6 +229,7 @@ std::string Daemon::serve() {
         if (p.revents & POLLIN)
             while (auto s = signals_.read()) on_signal(*s, exit_reason);
         reporter.report(commands_->refresh(), now, loop_->latency());
+        commands_->pump();  // an experiment's marks into the recording, and its end
         if (!ready && loop_->zeroed()) {
             ready = true;
             notify_ready();
@@ -257,11 +259,14 @@ void Daemon::report_recording_health(std::uint64_t& seen_errors) {
 
 int Daemon::shut_down(const std::string& exit_reason) {
     // In reverse: the socket (no new requests), the loop (its last tick writes the safe
-    // voltage), the recording (drained to that tick), the figures; the device last.
+    // voltage, after ending a running experiment and bringing the road home), the
+    // experiment's last marks, the recording (drained to that tick), the figures; the
+    // device last.
     notify_stopping();
     socket_.reset();
     loop_->request_stop();
     loop_->join();
+    commands_->pump_after_stop();  // before the recording closes: its end mark goes in
     daq_.daq->safe();
     int rc = kExitOk;
     if (recorder_.recording()) {

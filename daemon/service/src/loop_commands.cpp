@@ -52,6 +52,7 @@ Reply LoopCommands::status() {
     r.data["recording"] = rec_.recording() ? nlohmann::json(rec_.path()) : nlohmann::json(nullptr);
     r.data["drops"] = rec_.drops();
     r.data["recording_health"] = recorder_health_json(rec_.health());
+    r.data["experiment"] = experiment_status(r.data["experiment"]);
     return r;
 }
 
@@ -61,6 +62,9 @@ std::string LoopCommands::status_line() {
     o << to_string(s.state) << " " << control::to_string(s.controller) << " tick " << s.tick << " p99 "
       << s.latency.p99_us << " us, overruns " << s.overruns << ", drops " << s.drops;
     if (s.fault != FaultCause::None) o << ", fault " << to_string(s.fault);
+    if (s.experiment.active)
+        o << ", experiment segment " << s.experiment.segment << "/" << s.experiment.segments << " "
+          << to_string(s.experiment.phase) << " " << static_cast<int>(100.0 * s.experiment.fraction) << "%";
     return o.str();
 }
 
@@ -182,6 +186,7 @@ Reply LoopCommands::reload_gains(const Origin& from) {
 }
 
 Reply LoopCommands::record_start(const std::string& file, const Origin& /*from*/) {
+    std::lock_guard<std::mutex> lock(record_mutex_);
     if (rec_.recording()) return {false, "already recording to " + rec_.path() + ": record stop first", nullptr};
     const RecordingPath where = recording_path(cfg_.recording.dir, file);
     if (!where.ok()) return {false, where.error, nullptr};
@@ -203,7 +208,15 @@ std::string LoopCommands::header_now() {
 }
 
 Reply LoopCommands::record_stop(const Origin& /*from*/) {
+    std::lock_guard<std::mutex> lock(record_mutex_);
     if (!rec_.recording()) return {false, "not recording", nullptr};
+    {
+        // The experiment's marks and its end go into this recording: its report needs them.
+        std::lock_guard<std::mutex> g(experiment_mutex_);
+        if (run_.running && rec_.path() == run_.recording)
+            return {false, "experiment " + run_.name + " records into " + run_.recording + ": experiment stop first",
+                    nullptr};
+    }
     const RecordingSummary s = rec_.stop();
     Reply r;
     r.ok = s.ok;

@@ -68,4 +68,20 @@ RecordingPath recording_path(const std::string& dir, const std::string& name) {
     return {target.string(), ""};
 }
 
+std::string experiment_recording_name(const std::string& experiment, std::time_t when, int attempt) {
+    std::string name;
+    for (const char c : experiment) {
+        const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                           c == '_' || (c == '.' && !name.empty());
+        name += plain ? c : '_';
+    }
+    if (name.empty()) name = "experiment";
+    if (name.size() > 128) name.resize(128);  // well inside NAME_MAX with the stamp
+    std::tm tm{};
+    ::gmtime_r(&when, &tm);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
+    return name + "-" + stamp + (attempt > 1 ? "-" + std::to_string(attempt) : std::string()) + ".rec";
+}
+
 }  // namespace suspd::daemon

@@ -37,6 +37,31 @@ nlohmann::json snapshot_json(const LoopSnapshot& s, double rate_hz) {
         j["last_fault"] = {{"cause", to_string(s.fault)}, {"tick", s.fault_tick}};
     else
         j["last_fault"] = nullptr;
+    j["road_cmd"] = s.road_cmd;
+    j["road_servo"] = s.road_servo;
+    j["experiment"] = experiment_progress_json(s.experiment);
+    return j;
+}
+
+nlohmann::json experiment_progress_json(const ExperimentProgress& p) {
+    nlohmann::json j;
+    j["active"] = p.active;
+    const bool begun = p.segment > 0;
+    j["segment"] = begun ? nlohmann::json(p.segment) : nlohmann::json(nullptr);
+    j["segments"] = p.segments;
+    j["rep"] = begun ? nlohmann::json(p.rep) : nlohmann::json(nullptr);
+    j["controller"] = begun ? nlohmann::json(control::to_string(p.controller)) : nlohmann::json(nullptr);
+    j["phase"] = to_string(p.phase);
+    j["phase_progress"] = p.phase_fraction;
+    j["progress"] = p.fraction;
+    const bool ended = p.end_reason != nullptr && p.end_reason[0] != '\0';
+    if (ended)
+        j["end"] = {{"reason", p.end_reason},
+                    {"fault", p.end_fault != FaultCause::None ? nlohmann::json(to_string(p.end_fault))
+                                                              : nlohmann::json(nullptr)},
+                    {"segment", p.end_segment}};
+    else
+        j["end"] = nullptr;
     return j;
 }
 

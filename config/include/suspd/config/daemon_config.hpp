@@ -11,6 +11,7 @@
 #include "suspd/control/iso2631.hpp"
 #include "suspd/control/types.hpp"
 #include "suspd/drivers/channel_map.hpp"
+#include "suspd/sim/servo.hpp"
 
 namespace suspd::config {
 
@@ -38,7 +39,12 @@ struct RecordingSettings {
 struct SimSettings {
     std::string scenario = "paper-bump";
     bool repeat = true;          // the road repeats when the daemon outlives the scenario
+    // servo: the road plate follows the road servo's commands (channels.road_servo), as on the
+    // bench: at rest unless an experiment plays. scenario: the scenario's road plays by itself
+    // and the road servo is not simulated (no experiments).
+    std::string road = "servo";
     std::string plant_file;      // a plant file (suspd identify's) over the scenario's plant; resolved
+    sim::ServoParams servo{};    // `servo:` the road plate's drive (bandwidth_hz, damping)
 };
 
 struct DaemonConfig {
@@ -72,6 +78,11 @@ inline constexpr const char* kNamedKeys[] = {"daq.backend", "daq.device", "loop.
 // "config/bench.yaml:47: loop.priority", "(--set) loop.priority", or "loop.priority (the
 // default; not set in config/bench.yaml)".
 std::string key_origin(const DaemonConfig& cfg, const std::string& key);
+
+// A daemon config shipped with suspd ("sim.yaml", "bench.yaml"): $SUSPD_CONFIG_DIR/NAME, else
+// the source tree's config/NAME (a build run from its tree), else the installed one
+// (/etc/suspd/NAME). The path, whether or not the file exists.
+std::string shipped_config_file(const std::string& name);
 
 // Throws ConfigError with file:line:col, key and allowed range, and nothing else.
 // `extends: FILE` (relative to the file saying it) starts from another daemon config:

@@ -41,6 +41,26 @@ struct ValveChannel {
     double slew_v_per_s = 0.0;  // V/s, 0 for none
 };
 
+// The road plate's servo drive (the paper's Section 5): the card's second AO channel
+// commands the plate's position, the drive closes its own position loop. The daemon moves
+// the plate only while it runs an experiment; every command is limited here (stroke,
+// velocity, acceleration) before it reaches the card, and ramps in from and back to rest.
+struct RoadServoChannel {
+    bool enabled = false;            // false: no servo wired (the road is not commanded)
+    int channel = 1;                 // AO channel (the 6229's second)
+    int range = 0;                   // AO range index (0 = +-10 V)
+    double volts_per_m = 100.0;      // V per metre of commanded position (the drive's input scale)
+    double offset_v = 0.0;           // V at the rest position (0 m)
+    double stroke_m = 0.04;          // m, |command| never exceeds this (the plate's travel from rest)
+    double max_velocity = 0.2;       // m/s
+    double max_acceleration = 3.0;   // m/s^2
+    double ramp_s = 2.0;             // s, the blend from rest into a profile and back out
+    double max_following_error = 0.005;  // m, |measured road - command| beyond this ...
+    double following_error_s = 0.1;      // s, ... for this long is a FAULT (0: never)
+    double lag_s = 0.025;                // s, the drive's lag behind a moving command: the
+                                         // error allowed grows by lag_s * |command velocity|
+};
+
 struct ChannelMap {
     std::string device = "/dev/comedi0";
     std::string board = "pci-6229";
@@ -52,6 +72,7 @@ struct ChannelMap {
     PositionChannel chassis{}, wheel{}, road{};
     AnalogInput accel{};        // gain = 1 / (sensitivity in V/(m/s^2))
     ValveChannel valve{};
+    RoadServoChannel road_servo{};
     int zero_samples = 500;     // samples averaged at rest before arming
 };
 

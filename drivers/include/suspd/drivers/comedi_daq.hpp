@@ -1,5 +1,6 @@
 // The Comedi backend: an NI PCI-6229 (ni_pcimio) through comedilib, over the ComediApi seam.
-// A tick costs at most two ioctls: one instruction list with every input, one valve write.
+// A tick costs at most two ioctls: one instruction list with every input, one write of the
+// outputs (the valve alone, or the valve and the road servo in one instruction list).
 #pragma once
 #include <array>
 #include <atomic>
@@ -8,6 +9,7 @@
 
 #include "suspd/drivers/comedi_api.hpp"
 #include "suspd/drivers/daq.hpp"
+#include "suspd/drivers/road_stage.hpp"
 #include "suspd/drivers/valve_stage.hpp"
 
 namespace suspd::drivers {
@@ -28,10 +30,17 @@ public:
     // locks them (comedi_lock on AI, AO, both counters and PFI, before any instruction reaches
     // the card; not if map.lock_subdevices is false), loads the calibration, configures the
     // counters (X4 quadrature, no index), preallocates the tick's instruction list, then writes
-    // the safe voltage. Throws DaqError on any failure; when a subdevice is locked by another
-    // process (EBUSY), nothing at all was written.
+    // the safe voltage. With a road servo (map.road_servo.enabled) it also checks the servo's
+    // AO channel and range, takes its volts -> code polynomial from the same calibration
+    // (with the same fall-backs and warnings), preallocates the output list (valve, road) and,
+    // after the safe voltage, writes the road's rest code (offset_v) once. Throws DaqError on
+    // any failure; when a subdevice is locked by another process (EBUSY), nothing at all was
+    // written.
     void open(const ChannelMap& map) override;
-    // \note Not real-time safe. Writes the safe voltage, unlocks, then closes the device.
+    // \note Not real-time safe. Writes the safe voltage, unlocks, then closes the device. It
+    // leaves the road servo's AO where it is (the DAC holds it): the loop ramps the road home
+    // before it stops, and a jump to the rest code here would slam the plate from wherever
+    // it is (after a FAULT, say) into its rest position.
     void close() noexcept override;
     const AiSlots& ai_slots() const noexcept override { return slots_; }
 
@@ -41,6 +50,14 @@ public:
     // \note Real-time: one comedi_data_write of the valve code (the ValveStage: range clamp,
     // slew limit, non-finite -> safe; then the AO polynomial, code clamped to [0, maxdata]).
     Status write(double valve_volts) noexcept override;
+    // \note Real-time: with a road servo, one comedi_do_insnlist of two INSN_WRITEs: the valve
+    // code as write() makes it, then the road code (the RoadStage: clamped to the stroke,
+    // non-finite holds the last; then offset_v + volts_per_m * m through the servo channel's
+    // polynomial). A failure is WriteError (errno in last_errno(), EIO for a short count), and
+    // last_written()/last_road() keep what was written before. Without a servo: write().
+    Status write_outputs(double valve_volts, double road_m) noexcept override;
+    bool has_road_servo() const noexcept override { return servo_; }
+    double last_road() const noexcept override { return road_.last(); }
     // \note Real-time and async-exit safe: one comedi_data_write of the precomputed safe code.
     Status safe() noexcept override;
     double last_written() const noexcept override { return valve_.last(); }
@@ -51,6 +68,7 @@ public:
     // Calibration fall-backs etc. found by open(), for the daemon to log.
     const std::vector<std::string>& warnings() const noexcept override { return warnings_; }
     const ValveStage& valve_stage() const noexcept { return valve_; }
+    const RoadStage& road_stage() const noexcept { return road_; }
     // The subdevices open() locked, in locking order (AI, AO, counters, PFI).
     const std::vector<int>& locked_subdevices() const noexcept { return locked_; }
     bool is_open() const noexcept { return open_.load(std::memory_order_relaxed); }
@@ -60,6 +78,9 @@ public:
     // \note Real-time: the code the valve's AO polynomial gives for a voltage, clamped to
     // [0, maxdata].
     lsampl_t valve_code(double volts) const noexcept;
+    // \note Real-time: the code of the road servo's AO for a position (m from rest, not
+    // clamped to the stroke), clamped to [0, maxdata]; the rest code is road_code(0).
+    lsampl_t road_code(double road_m) const noexcept;
 
 private:
     static constexpr int kMaxInsns = RawInputs::kMaxAi + 2;
@@ -95,6 +116,18 @@ private:
     Poly ao_poly_{};            // volts -> code
     ValveStage valve_{};
     lsampl_t safe_code_ = 0;
+
+    // Road servo (servo_ false: none wired; the output list is unused)
+    bool servo_ = false;
+    unsigned road_chan_ = 0, road_range_ = 0;
+    lsampl_t road_maxdata_ = 65535;
+    Poly road_poly_{};          // volts -> code
+    RoadStage road_{};
+
+    // The outputs' instruction list: INSN_WRITE of the valve, then of the road.
+    std::array<comedi_insn, 2> out_insns_{};
+    comedi_insnlist out_list_{0, nullptr};
+    std::array<lsampl_t, 2> out_data_{};
 
     // The tick's instruction list and the data it reads into (preallocated at open()).
     std::array<comedi_insn, kMaxInsns> insns_{};

@@ -74,7 +74,21 @@ public:
     virtual Status read(RawInputs& out) noexcept = 0;
     // \note Real-time: writes the valve voltage (clamped to the valve's range).
     virtual Status write(double valve_volts) noexcept = 0;
-    // \note Real-time and async-exit safe: writes the configured safe voltage.
+    // \note Real-time: writes the valve voltage and the road servo's position command (m from
+    // rest) together: on the card, one instruction list (one ioctl). The road command is
+    // clamped to the servo's stroke, a non-finite one holds the last. Without a road servo
+    // (map.road_servo.enabled false, or a backend that has none) it is write(valve_volts).
+    virtual Status write_outputs(double valve_volts, double road_m) noexcept {
+        (void)road_m;
+        return write(valve_volts);
+    }
+    // Whether open() wired a road servo (then write_outputs drives it).
+    virtual bool has_road_servo() const noexcept { return false; }
+    // m, the road command last written (0, the rest position, before any).
+    virtual double last_road() const noexcept { return 0.0; }
+    // \note Real-time and async-exit safe: writes the configured safe voltage. It does not
+    // move the road servo (a step home would be the worst thing to do to the plate): the
+    // loop ramps the road home before it stops.
     virtual Status safe() noexcept = 0;
     // The voltage last written (what the valve is being driven with).
     virtual double last_written() const noexcept = 0;

@@ -21,6 +21,7 @@ struct Fault {
         ValveStuck,   // the valve ignores writes: the plant keeps the last value
         LateTick,     // read() sleeps `magnitude` seconds, once
         Crash,        // read() raises SIGSEGV on the loop thread, once: proves the fatal-signal path
+        ServoStall,   // the road servo's drive stalls (unpowered, jammed): the plate stops where it is
     };
     Kind kind = Kind::Stuck;
     Signal signal = Signal::Chassis;  // for Stuck, NanCode, OutOfRange, Counter*, NoiseBurst
@@ -40,7 +41,7 @@ struct Fault {
 };
 
 // Names used by the config files: stuck, nan_code, out_of_range, read_error, counter_jump,
-// counter_wrap, noise_burst, valve_stuck, late_tick.
+// counter_wrap, noise_burst, valve_stuck, late_tick, crash, servo_stall.
 bool parse_fault_kind(const char* s, Fault::Kind& out) noexcept;
 const char* to_string(Fault::Kind k) noexcept;
 // chassis, wheel, road, accel.

@@ -40,10 +40,25 @@ channels:
     bias: 5.0                   # V, u0: 3 bar at equilibrium
     safe: 5.0                   # V, held on every exit path (the passive state)
     slew: 0.0                   # V/s, 0 for none
+  road_servo:                   # the road plate's servo drive on AO 1 (the paper's Section 5); it
+                                # closes its own position loop, +-10 V over its stroke. Moved only
+                                # by an experiment; the values are set from the drive's parameters.
+    enabled: true
+    channel: 1
+    range: 0                    # +-10 V
+    volts_per_m: 100.0          # V/m of commanded position (the drive's input scale)
+    offset: 0.0                 # V at the plate's rest position
+    stroke: 0.04                # m, |command| never exceeds it: 4 V at 100 V/m
+    max_velocity: 0.2           # m/s
+    max_acceleration: 3.0       # m/s^2
+    ramp: 2.0                   # s, from rest into a road profile and back out
+    max_following_error: 0.005  # m, the road encoder this far from the command ...
+    following_error_s: 0.1      # s, ... this long is a FAULT (a stalled or unpowered drive)
+    lag_s: 0.025                # s, the drive's lag behind a moving command (2 zeta/wn): allowed on top
   zero_samples: 500
 loop:
   rate: 1000                    # Hz
-  priority: 80                  # SCHED_FIFO
+  priority: 80                  # SCHED_FIFO; at most the unit's LimitRTPRIO= (80)
   cpu: 1
   controller: smc-ndob
 model:                          # the design model of Eqs. (16)-(18)
@@ -55,12 +70,18 @@ gains_file: gains/paper.yaml
 estimator:
   accel_noise: 0.05
   position_noise: 1.0e-5
-supervisor:
+supervisor:                     # every duration in seconds: the same at any loop rate
   rattle_space: 0.04
   deflection_frac: 0.9
   acc_limit: 40.0
+  max_gap_s: 0.005              # a gap this long between two ticks while armed: FAULT (stall)
+  stuck_s: 0.5                  # the accelerometer's code unchanged this long while armed
+  max_saturated_s: 2.0          # the valve at a rail this long while armed
 socket:
-  path: /run/suspd/control.sock
-  group: iocard
+  path: /run/suspd/control.sock   # the unit's RuntimeDirectory=suspd
+  group: suspd                    # operators join group suspd; the daemon must be a member
 recording:
-  dir: /var/lib/suspd
+  dir: /var/lib/suspd/recordings  # the unit's StateDirectory=; `record start NAME` stays in it
+metrics:                        # the comfort figures `suspd report` gives for a recording
+  weighting: iso2631-wk         # ISO 2631-1 Annex A Wk (vertical, seated; needs >= 500 Hz recordings);
+                                # iso2631-wd (horizontal), or paper-eq46 (the paper's Eq. (46), as `suspd sim`)

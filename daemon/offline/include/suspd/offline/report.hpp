@@ -1,8 +1,13 @@
 // `suspd report`: the paper's metrics (MODEL.md §6) per armed segment of a recording, from
 // the measured signals (not the estimates), as a table, JSON and the six-panel figure.
+// A recording with experiment marks (passive, SMC, SMC-NDOB played on one road) is
+// reported per measured window instead, with a summary per controller in the layout of the
+// paper's Tables 4 and 5.
 //
 // A recording is read streaming, block by block: memory is constant apart from the
 // decimated traces the figure needs (a fixed number of min/max buckets per segment).
+// The same code makes the report live (report_builder.hpp); report_files.hpp writes the
+// text, JSON and figure next to a recording.
 #pragma once
 #include <array>
 #include <cstddef>
@@ -67,13 +72,23 @@ struct TyreModel {
     std::string source;  // where the numbers came from
 };
 
+// Where an experiment's measured window came from (its marks, experiment_marks.hpp).
+struct ExperimentWindow {
+    int n = 0, of = 0;                // segment n of `of`
+    int rep = 0;                      // repetition, from 1
+    std::string road;
+    bool completed = false;           // reached its `window end`; false: cut short (a fault, a
+                                      // stop, a disarm, the recording's end): kept, not averaged
+};
+
 struct Segment {
     std::string controller;           // "passive", "smc", "smc-ndob" (or "controller N")
     std::uint8_t controller_id = 0;
     double t0 = 0.0, t1 = 0.0;        // s from the recording's first tick: first and last tick
     std::uint64_t first_tick = 0, last_tick = 0, ticks = 0;
     std::uint64_t missed_slots = 0;   // TickRecord::missed summed
-    std::string ended_by;             // "disarm", "fault", "controller change", "tick gap", "end"
+    std::string ended_by;             // "disarm", "fault", "controller change", "tick gap", "end";
+                                      // a window: "window end", or what cut it short
     std::string fault;                // the fault that ended it, when one did
     // A metric the recording cannot give (a channel it has not) is empty.
     std::optional<double> rms_acc, rms_acc_w, crest_factor, mtvv, vdv, peak_acc, peak_x1, peak_rsd,
@@ -82,6 +97,40 @@ struct Segment {
     std::optional<double> liftoff_frac;
     long rejected = 0;                // ticks with a non-finite measurement (not accumulated)
     std::vector<TraceDecimator::Point> trace;  // with ReportOptions::traces; t from t0
+    std::optional<ExperimentWindow> window;    // set: an experiment's window, not an armed segment
+};
+
+// One of the figures an experiment compares, per controller.
+struct MetricSummary {
+    std::optional<double> mean;                   // over the controller's completed windows
+    std::optional<double> min, max;               // their spread, when there are more than one
+    std::optional<double> change_vs_passive_pct;  // (mean - passive) / passive * 100, when passive ran
+};
+
+struct ControllerSummary {
+    std::string controller;
+    int repetitions = 0;              // completed windows (what the means are over)
+    int cut_short = 0;                // windows not completed (not in the means)
+    MetricSummary peak_acc, rms_acc, rms_acc_w, peak_x1, peak_rsd, peak_rtf;
+};
+
+// How an experiment ended: its `experiment end` mark.
+struct ExperimentEnd {
+    std::string reason;               // "done", "stopped", "disarmed", "fault"; "unfinished":
+                                      // the recording holds no `experiment end`
+    std::string fault;                // with reason "fault": the cause
+    int segment = 0;                  // the segment it stopped in (0: none)
+    std::string controller;           // that segment's controller and repetition (its
+    int rep = 0;                      // `segment start`), when known
+    std::optional<double> t;          // s from the recording's first tick, when known
+};
+
+struct ExperimentSummary {
+    std::string name;                 // empty when the recording begins after its start
+    std::string road;                 // its segments' road
+    int segments = 0, repetitions = 0;  // as its start announced
+    ExperimentEnd end;
+    std::vector<ControllerSummary> controllers;  // in the experiment's order
 };
 
 struct RecordingReport {
@@ -98,25 +147,33 @@ struct RecordingReport {
     TyreModel tyre;
     MeasuredChannels channels;
     std::uint64_t ticks = 0;
-    std::vector<Segment> segments;
+    std::vector<Segment> segments;    // with experiment marks: the experiment's windows
+    std::optional<ExperimentSummary> experiment;  // set when the recording holds experiment marks
 };
 
-// Never throws on any file: what cannot be read is in error / warnings.
+// Reads the file twice, its events first (they are few), so the events meet the builder's
+// contract however late the recorder wrote them. Never throws on any file: what cannot be
+// read is in error / warnings.
 RecordingReport analyse_recording(const std::string& path, const ReportOptions& opt = {});
 
-// {"recordings": [{"path", "weighting", "segments": [{"controller", "t0", "t1", "rms_acc", ...}]}]}
+// {"recordings": [{"path", "weighting", "segments": [{"controller", "t0", "t1", "rms_acc", ...}],
+// ..., "experiment": {"name", "road", "end", "controllers": [...]} (with experiment marks)}]}
 nlohmann::ordered_json report_json(const std::vector<RecordingReport>& rs);
 // Measures as rows, one column per segment (with the change against the recording's first
-// passive segment when it has one), the recordings side by side.
+// passive segment when it has one), the recordings side by side; before it, for each
+// experiment, the table of the paper's Tables 4/5 (and the paper's own, for its roads).
 std::string report_text(const std::vector<RecordingReport>& rs);
+// Just the experiment's table (empty when the report holds no experiment).
+std::string experiment_text(const RecordingReport& r);
 
 struct FigureResult {
     bool ok = false;
     std::string message;  // why not
 };
 // The six-panel figure of the segments' traces (analysed with traces = true) through the
-// figure script (report_figure.py, matplotlib). `python` empty: $SUSPD_PYTHON, else
-// Debian's python3, else python3 on PATH.
+// figure script (report_figure.py, matplotlib); of an experiment, one trace per controller
+// (its first completed window). `python` empty: $SUSPD_PYTHON, else Debian's python3, else
+// python3 on PATH.
 FigureResult write_figure(const std::vector<RecordingReport>& rs, const std::string& png,
                           const std::string& python = {});
 // Where the figure script is: beside the installed binary (PREFIX/share/suspd), else in

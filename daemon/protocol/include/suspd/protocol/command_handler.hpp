@@ -36,6 +36,13 @@ public:
     virtual Reply gains_load(const std::string& file, const Origin& from) = 0;
     virtual Reply record_start(const std::string& file, const Origin& from) = 0;
     virtual Reply record_stop(const Origin& from) = 0;
+    // An experiment file (config/experiments/NAME, or a path the daemon can read), run in the
+    // loop; on success data = {"name", "file", "recording", "tick", ...}. Stop: the road ramps
+    // home and the experiment ends "stopped". Handlers without experiments refuse both.
+    virtual Reply experiment_start(const std::string& /*file*/, const Origin& /*from*/) {
+        return {false, "experiments are not supported here", nullptr};
+    }
+    virtual Reply experiment_stop(const Origin& /*from*/) { return {false, "experiments are not supported here", nullptr}; }
 };
 
 }  // namespace suspd::daemon

@@ -6,10 +6,13 @@
 //             {"cmd":"gains_set","values":{"lambda":"12","eta":"15"}}
 //             {"cmd":"gains_load","file":"/path"}
 //             {"cmd":"record_start","file":"/path"} {"cmd":"record_stop"}
+//             {"cmd":"experiment_start","file":"NAME or /path"} {"cmd":"experiment_stop"}
 //   replies   {"ok":true,"data":...}  or  {"ok":false,"error":"..."}
 //
 // Unknown fields are refused (a typo must not be silently ignored). File paths travel
-// verbatim: the daemon decides what a relative path is relative to.
+// verbatim: the daemon decides what a relative path is relative to. An experiment's file
+// (a name or a path the daemon opens) is refused when it holds control characters or is
+// longer than a path can be.
 //
 // \note None of this is real-time: it parses and allocates. It runs on the socket's
 // server thread and in suspctl.
@@ -51,7 +54,8 @@ public:
 };
 
 // The request for suspctl's command words, e.g. {"gains","set","lambda=12","eta=15"} or
-// {"record","start","run1.rec"}. Throws UsageError naming what is wrong.
+// {"record","start","run1.rec"} or {"experiment","start","paper-exp-bump"}. Throws
+// UsageError naming what is wrong.
 nlohmann::json build_request(const std::vector<std::string>& words);
 
 // The request as one line of JSON, '\n'-terminated.

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "suspd/control/types.hpp"
+#include "suspd/realtime/experiment_sequencer.hpp"
 #include "suspd/realtime/histogram.hpp"
 #include "suspd/realtime/tick_record.hpp"
 
@@ -11,11 +12,20 @@ namespace suspd::daemon {
 
 // A request, applied by the loop at the next tick boundary.
 struct LoopCommand {
-    enum class Kind : std::uint8_t { Arm, Disarm, Reset, SelectController, SetGains };
+    enum class Kind : std::uint8_t { Arm, Disarm, Reset, SelectController, SetGains, StartExperiment, StopExperiment };
     Kind kind = Kind::Arm;
     std::uint64_t id = 0;
     control::ControllerKind controller = control::ControllerKind::SmcNdob;
     control::Gains gains{};
+    // StartExperiment: the plan, owned by the sender, which keeps it alive until the loop
+    // says the experiment is over (RtLoop::experiment_active() false).
+    const ExperimentPlan* plan = nullptr;
+};
+
+// An experiment's mark (experiment_marks.hpp), from the loop to whoever records events.
+struct LoopMark {
+    std::uint64_t tick = 0;
+    char text[120] = {};
 };
 
 // The loop's answer: whether it took effect, and at which tick.
@@ -40,6 +50,9 @@ struct LoopSnapshot {
     std::uint64_t missed = 0;        // slots skipped
     std::uint64_t drops = 0;         // telemetry records the queue could not take
     double u_out = 0.0;
+    double road_cmd = 0.0;           // m, the road servo's command (0: at rest, or no servo)
+    bool road_servo = false;         // the loop commands a road servo
+    ExperimentProgress experiment{};
 };
 
 }  // namespace suspd::daemon

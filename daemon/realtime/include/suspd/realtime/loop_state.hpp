@@ -20,6 +20,7 @@ enum class FaultCause : std::uint8_t {
     ValveSaturated, // the valve saturated for too long
     Controller,     // the controller reported a non-finite state
     Stall,          // the loop did not run for longer than max_gap_s (a frozen process, a long preemption)
+    RoadFollowing,  // the road encoder left the servo's command by more than max_following_error (a stalled or unpowered drive)
 };
 
 const char* to_string(LoopState s) noexcept;   // "IDLE", "ARMED", "FAULT"

@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <memory>
+#include <optional>
 
 #include "suspd/config/daemon_config.hpp"
 #include "suspd/config/scenario.hpp"
@@ -12,6 +13,7 @@
 #include "suspd/drivers/channel_map.hpp"
 #include "suspd/drivers/daq.hpp"
 #include "suspd/drivers/units.hpp"
+#include "suspd/realtime/road_shaper.hpp"
 #include "suspd/realtime/supervisor.hpp"
 #include "suspd/realtime/tick.hpp"
 
@@ -36,7 +38,9 @@ PipelineSpec pipeline_spec(const config::Scenario& sc, control::ControllerKind k
 class Pipeline {
 public:
     // \note Not real-time safe: allocates every part once. `daq` is open; the valve
-    // range the controllers saturate to is the channel map's.
+    // range the controllers saturate to is the channel map's. With a road servo in the map
+    // that the DAQ drives (has_road_servo()), the tick commands it through a RoadShaper and
+    // the supervisor judges its following error.
     Pipeline(drivers::Daq& daq, const drivers::ChannelMap& map, const PipelineSpec& spec);
     Pipeline(const Pipeline&) = delete;
     Pipeline& operator=(const Pipeline&) = delete;
@@ -54,6 +58,8 @@ public:
     control::ControllerKind selected() const noexcept { return tick_.controller()->kind(); }
     void set_gains(const control::Gains& g) noexcept;
     const control::Gains& gains() const noexcept { return owned_[0]->gains(); }
+    // The road servo's shaper, or null when the road is not commanded.
+    const RoadShaper* road() const noexcept { return road_ ? &*road_ : nullptr; }
 
 private:
     drivers::Daq& daq_;
@@ -61,6 +67,7 @@ private:
     drivers::Units units_;
     control::StateEstimator est_;
     Supervisor sup_;
+    std::optional<RoadShaper> road_;
     Tick tick_;
     std::array<std::unique_ptr<control::Controller>, 3> owned_;
 };

@@ -48,6 +48,11 @@ public:
     bool withdraw(std::uint64_t id) noexcept { return claim(id); }
     bool poll_reply(LoopReply& r) noexcept { return replies_.try_pop(r); }
     bool poll_snapshot(LoopSnapshot& s) noexcept { return snapshots_.try_pop(s); }
+    // The experiment's marks, in tick order (one consumer: whoever records events).
+    bool poll_mark(LoopMark& m) noexcept { return marks_.try_pop(m); }
+    std::uint64_t mark_drops() const noexcept { return mark_drops_.load(std::memory_order_relaxed); }
+    // False once the loop has let go of the last experiment's plan (its owner may free it).
+    bool experiment_active() const noexcept { return experiment_active_.load(std::memory_order_acquire); }
 
     std::uint64_t ticks() const noexcept { return ticks_.load(std::memory_order_acquire); }
     bool zeroed() const noexcept { return zeroed_.load(std::memory_order_acquire); }
@@ -69,6 +74,8 @@ private:
     bool claim(std::uint64_t id) noexcept;
     void apply(const LoopCommand& c, std::uint64_t tick) noexcept;  // \note Real-time
     void fill_snapshot(LoopSnapshot& s) const noexcept;             // \note Real-time: O(1)
+    void ramp_road_home() noexcept;                                  // \note Real-time
+    static void push_mark(void* self, std::uint64_t tick, const char* text) noexcept;
 
     Pipeline& pipe_;  // the tick, the DAQ, the controllers
     TickSink* sink_;
@@ -81,6 +88,10 @@ private:
     SpscQueue<LoopCommand> commands_{64};
     SpscQueue<LoopReply> replies_{64};
     SpscQueue<LoopSnapshot> snapshots_{16};
+    SpscQueue<LoopMark> marks_{256};
+    ExperimentSequencer experiment_;
+    std::atomic<bool> experiment_active_{false};
+    std::atomic<std::uint64_t> mark_drops_{0};
 
     std::thread thread_;
     RtReport report_;

@@ -24,6 +24,9 @@ struct SupervisorInput {
     bool controller_ok = true;
     bool saturated = false;
     std::uint32_t consecutive_overruns = 0;
+    bool road_servo = false;    // a road servo is wired: judge its following error
+    double road_cmd = 0.0;      // m, the command the servo has been following (last tick's)
+    double road_velocity = 0.0; // m/s, that command's rate (the drive lags it by road_servo.lag_s)
 };
 
 class Supervisor {
@@ -39,6 +42,8 @@ public:
     bool long_gap(std::uint32_t missed) const noexcept { return missed >= gap_ticks_; }
     void reset() noexcept;
     const SupervisorLimits& limits() const noexcept { return lim_; }
+    // The road servo's following-error limit (channels.road_servo); off until called.
+    void set_road_servo(const drivers::RoadServoChannel& s, double rate_hz) noexcept;
 
 private:
     SupervisorLimits lim_;
@@ -48,6 +53,9 @@ private:
     int same_acc_ticks_ = 0;
     int saturated_ticks_ = 0;
     int daq_errors_ = 0;
+    double follow_limit_ = 0.0;  // m; 0: not judged
+    double follow_lag_s_ = 0.0;  // s, the drive's lag behind a moving command
+    int follow_limit_ticks_ = 0, follow_ticks_ = 0;
 };
 
 }  // namespace suspd::daemon

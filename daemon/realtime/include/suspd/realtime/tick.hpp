@@ -8,6 +8,7 @@
 #include "suspd/control/types.hpp"
 #include "suspd/drivers/daq.hpp"
 #include "suspd/drivers/units.hpp"
+#include "suspd/realtime/road_shaper.hpp"
 #include "suspd/realtime/supervisor.hpp"
 #include "suspd/realtime/tick_record.hpp"
 
@@ -32,6 +33,13 @@ public:
     // ticks) is the safe voltage. The first cause is kept; later ones change nothing.
     // Every fault path goes through here.
     void latch(FaultCause cause) noexcept;
+    // The road servo's shaper (null: no servo; the road is not commanded). Set once, before
+    // the first tick.
+    void set_road(RoadShaper* r) noexcept { road_ = r; }
+    // Where the road plate should be (m from rest), while ARMED; the shaper limits it. IDLE
+    // and FAULT always ask for rest: the plate ramps home. \note Real-time.
+    void set_road_target(double m) noexcept { road_target_ = m; }
+    const RoadShaper* road() const noexcept { return road_; }
 
     // \note Real-time: the whole tick. `overruns` = consecutive overruns seen by the timer,
     // `missed` = slots skipped just before this tick (0 offline and when on time).
@@ -59,6 +67,8 @@ private:
     control::StateEstimator& est_;
     Supervisor& sup_;
     control::Controller* selected_ = nullptr;
+    RoadShaper* road_ = nullptr;
+    double road_target_ = 0.0;
     LoopState state_ = LoopState::Idle;
     FaultCause last_fault_ = FaultCause::None;
     std::uint64_t fault_tick_ = 0;

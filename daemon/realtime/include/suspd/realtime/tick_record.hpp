@@ -27,6 +27,8 @@ struct TickRecord {
     std::uint32_t overruns = 0;        // consecutive overruns before this tick
     std::uint8_t saturated = 0;        // 1: the controller's command was clamped to the valve range
     std::uint32_t missed = 0;          // slots skipped just before this tick (a gap of missed+1 periods)
+    // Format 3: appended, so a format-2 record is this record's first 168 bytes.
+    double road_cmd = 0;               // m, the road servo's (limited) position command written this tick
 };
 static_assert(std::is_trivially_copyable_v<TickRecord>);
 

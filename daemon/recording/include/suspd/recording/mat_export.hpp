@@ -3,8 +3,8 @@
 //
 // MAT v5 has no way to write a variable in pieces (matio's Mat_VarWriteAppend is for v7.3,
 // HDF5, which scipy does not read), so the ticks are gathered column by column in memory
-// and written with one Mat_VarWrite: mat_bytes_per_tick() (181) bytes a tick, about 650 MB
-// for an hour at 1 kHz; a v5 variable stays below 2 GiB: mat_max_ticks() (3.3 h at 1 kHz).
+// and written with one Mat_VarWrite: mat_bytes_per_tick() (189) bytes a tick, about 680 MB
+// for an hour at 1 kHz; a v5 variable stays below 2 GiB: mat_max_ticks() (3 h at 1 kHz).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -24,7 +24,7 @@ std::uint64_t mat_max_ticks() noexcept;
 
 struct MatExportOptions {
     bool compress = false;           // zlib (MAT v5's compressed elements): smaller, much slower
-    std::uint64_t reserve_ticks = 0; // a guess of the ticks to come (e.g. file size / 168): one allocation
+    std::uint64_t reserve_ticks = 0; // a guess of the ticks to come (e.g. file size / file_tick_bytes()): one allocation
 };
 
 struct MatExportResult {

@@ -19,7 +19,9 @@ struct RecordField {
     std::string_view unit;  // SI unit, "count", "code", "enum", "flag", "-" (a number without unit)
 };
 
-inline constexpr std::size_t kTickFieldCount = 30;
+inline constexpr std::size_t kTickFieldCount = 31;
+// Version 2's tick record held the first 30 of them (all but road_cmd).
+inline constexpr std::size_t kTickFieldCountV2 = 30;
 // TickRecord's fields in memory order.
 const std::array<RecordField, kTickFieldCount>& tick_fields() noexcept;
 // EventRecord's: tick, kind, text.

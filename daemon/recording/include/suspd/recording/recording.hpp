@@ -5,7 +5,7 @@
 //
 //   file header   "SUSPDREC"            8 bytes
 //                 u32 format version    (kFormatVersion)
-//                 u32 sizeof(TickRecord), u32 sizeof(EventRecord)
+//                 u32 sizeof(TickRecord), u32 sizeof(EventRecord)  (176, 136 in version 3)
 //                 u32 json length L, then L bytes of JSON (config, gains, backend, rate,
 //                 start time: whatever the caller passes)
 //                 u32 CRC32 of everything after the magic up to here
@@ -23,6 +23,11 @@
 // The reader verifies magic, length and CRC; past a bad block (left by an older writer,
 // or damaged on disk) it scans forward for the next block that verifies, reports the
 // bytes it skipped as gaps, and says at the end whether the file ended mid-block (torn).
+//
+// Versions: 3 appended `road_cmd` to TickRecord (176 bytes); 2 is the same file with the
+// 168-byte record before it. The writer writes 3; the reader reads 3 and 2, widening each
+// version-2 tick to a TickRecord (its 168 bytes, road_cmd = 0), so every reader of
+// recordings sees one struct whatever the file's version.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -53,6 +58,7 @@ enum class EventKind : std::uint8_t {
     Fault = 3,
     RecordStart = 4,
     RecordStop = 5,
+    Experiment = 6,  // an experiment's marks (experiment/segment_events.hpp gives the grammar)
 };
 const char* to_string(EventKind k) noexcept;
 
@@ -74,7 +80,9 @@ std::string_view event_text(const EventRecord& e) noexcept;
 
 // ---- Format constants
 inline constexpr char kFileMagic[8] = {'S', 'U', 'S', 'P', 'D', 'R', 'E', 'C'};
-inline constexpr std::uint32_t kFormatVersion = 2;  // 2: TickRecord gained `saturated` (168 bytes)
+inline constexpr std::uint32_t kFormatVersion = 3;  // 3: TickRecord gained `road_cmd` (176 bytes)
+inline constexpr std::uint32_t kOldestFormatVersion = 2;  // the oldest the reader still reads
+inline constexpr std::size_t kTickRecordBytesV2 = 168;    // version 2's tick record: TickRecord up to road_cmd
 inline constexpr std::uint32_t kBlockMagic = 0x4B4C4253u;  // bytes "SBLK" in the file
 inline constexpr std::size_t kBlockHeaderBytes = 16;       // magic, kind, reserved, count, payload bytes
 inline constexpr std::size_t kBlockTrailerBytes = 4;       // CRC
@@ -223,12 +231,17 @@ public:
     RecordingReader& operator=(const RecordingReader&) = delete;
 
     // Reads and verifies the file header. False with error() if it is not a readable
-    // recording (wrong magic, version, record sizes, torn or corrupt header).
+    // recording (wrong magic, a version other than 2 or 3, record sizes other than that
+    // version's, torn or corrupt header).
     bool open(const std::string& path);
     const std::string& error() const noexcept { return error_; }
 
+    // The header JSON as the file holds it (a version-2 file's layout lists no road_cmd).
     const std::string& header_json() const noexcept { return header_json_; }
+    // The file's version: 3, or 2 (its ticks come back widened, road_cmd = 0).
     std::uint32_t format_version() const noexcept { return version_; }
+    // Bytes of one tick record in the file: sizeof(TickRecord), or kTickRecordBytesV2.
+    std::size_t file_tick_bytes() const noexcept { return tick_bytes_; }
 
     // The next complete verified block. False when there is none (see status()). A bad
     // block is skipped: the reader scans on, byte by byte, for the next block whose
@@ -250,7 +263,7 @@ private:
         std::string why;                     // for Torn and Bad
     };
     bool open_header();
-    static bool parse_block_header(const unsigned char* h, Check& c);
+    bool parse_block_header(const unsigned char* h, Check& c) const;
     Check check_block(std::uint64_t at);
     bool resync(const Check& bad);
     bool stop(TailState t, std::uint64_t offset, std::string why);
@@ -259,6 +272,7 @@ private:
     int fd_ = -1;
     std::string path_, error_, header_json_;
     std::uint32_t version_ = 0;
+    std::size_t tick_bytes_ = sizeof(TickRecord);  // the file's tick record size
     std::uint64_t offset_ = 0;
     std::vector<unsigned char> payload_, window_;
     ReadStatus status_;

@@ -30,6 +30,9 @@ struct DaemonOptions {
     std::string record;       // recording file, from the first tick
     std::string stats_json;   // figures written on exit
     bool allow_degraded = false;
+    // Makes an experiment's end report from its recording (LoopCommands::set_report_maker;
+    // the report code lives above this room, so `run` hands it in). Empty: no report.
+    LoopCommands::ReportMaker report_maker;
 };
 
 // Start-up failed: the message says why and what to do; `exit_code` is the process's.

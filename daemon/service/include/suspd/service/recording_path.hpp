@@ -3,6 +3,7 @@
 // may write to) must not be reachable that way. `suspd run --record FILE` is the admin's
 // choice and does not pass through here.
 #pragma once
+#include <ctime>
 #include <string>
 
 namespace suspd::daemon {
@@ -21,5 +22,11 @@ struct RecordingPath {
 // O_EXCL, which refuses an existing file or a symbolic link in its place.
 // \note Not real-time: it touches the file system.
 RecordingPath recording_path(const std::string& dir, const std::string& name);
+
+// The recording an experiment makes for itself: `<experiment>-<YYYYmmddTHHMMSSZ>.suspd` (UTC),
+// the name reduced to letters, digits, '.', '-' and '_' (others become '_'; a leading '.'
+// too, so it is never hidden, and never empty), so it is one plain file name. An `attempt`
+// above 1 (the name was taken: two experiments in one second) is appended: `...Z-2.suspd`.
+std::string experiment_recording_name(const std::string& experiment, std::time_t when, int attempt = 1);
 
 }  // namespace suspd::daemon

@@ -20,8 +20,16 @@ void to_json(nlohmann::json& j, const LatencyFigures& f);
 nlohmann::json figures_brief_json(const LatencyFigures& f);
 
 // state, tick, rate_hz, zeroed, controller, latency, overruns, missed_ticks, drops,
-// valve_v, last_fault. The gains in force are added by the caller (they live in LoopCommands).
+// valve_v, last_fault, road_cmd (m), road_servo, experiment (experiment_progress_json). The
+// gains in force are added by the caller (they live in LoopCommands), as are the
+// experiment's name, file, recording and report.
 nlohmann::json snapshot_json(const LoopSnapshot& s, double rate_hz);
+
+// What the loop says of its experiment: {"active", "segment", "segments", "rep",
+// "controller", "phase", "phase_progress", "progress" (fractions, 0..1), "end":
+// {"reason", "fault", "segment"} | null}. Segment, rep and controller are null while none
+// has begun; end is null until an experiment has ended (fault: null unless it was one).
+nlohmann::json experiment_progress_json(const ExperimentProgress& p);
 
 // {"write_errors", "lost_ticks", "lost_events", "failing", "syncs", "sync_errors",
 //  "last_sync_ok", "last_error"}: a disk filling up shows here (and as recording events).
