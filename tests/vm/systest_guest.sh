@@ -185,7 +185,12 @@ sed -i 's/^  zero_samples: 150$/  zero_samples: 20/' "$CFG"
 check "suspctl arm: ARMED" arm
 # Within a few seconds, not at the first read: right after the arm the valve was seen at
 # 4.94 V on a loaded host (the loop's first armed ticks), then at the bias.
-check "armed, the controller drives the valve away from safe (the bias)" wait_until 5 valve_is "$BIAS"
+if wait_until 5 valve_is "$BIAS"; then
+    ok "armed, the controller drives the valve away from safe (the bias)"
+else
+    no "armed, the controller drives the valve away from safe (the bias)"
+    say "status while the valve is not at the bias: $(suspctl status 2>/dev/null | tr -d '\n')"
+fi
 pid=$(prop MainPID)
 # --force-confold: keep the edited bench.yaml without asking (no terminal here).
 check "a reinstall (dpkg's upgrade path) while ARMED succeeds" dpkg --force-confold -i "$T/suspd.deb"
