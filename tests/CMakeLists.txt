@@ -15,7 +15,7 @@ function(suspd_test name)
   catch_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
-foreach(room control sim drivers config daemon closed_loop socket run replay report export identify tune experiment vm fuzz)
+foreach(room control sim drivers config daemon closed_loop socket run replay report export identify tune experiment telemetry web web_e2e vm fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()
