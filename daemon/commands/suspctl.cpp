@@ -2,7 +2,7 @@
 //
 //   suspctl [--socket PATH] [--timeout MS] status | arm | disarm | reset | controller NAME
 //           | gains set KEY=VALUE... | gains load FILE | record start FILE | record stop
-//           | experiment start FILE | experiment stop
+//           | experiment start FILE | experiment stop | watch [--count N]
 //
 // Exit codes: 0 done; 1 the daemon refused (its reason on stderr); 2 usage error, cannot
 // connect, no reply in time, or a reply that is not one.
@@ -55,6 +55,7 @@ struct Args {
     std::vector<std::string> words;
     std::string name, gains_file, record_file, experiment_file;
     std::vector<std::string> pairs;
+    long watch_count = 0;  // watch: lines to print (0: until interrupted)
 };
 
 // The daemon's working directory is not the caller's: a relative FILE means the caller's.
@@ -135,6 +136,14 @@ void add_commands(CLI::App& app, Args& a) {
     exp->add_subcommand("stop", "Stop the experiment: the road ramps home, the valve goes safe")
         ->fallthrough()
         ->callback([&] { words = {"experiment", "stop"}; });
+
+    app.add_subcommand("watch",
+                       "Print the live telemetry, one JSON line each: frames (min/max traces, the segment's "
+                       "metrics) at 20 Hz, stats once a second, gap lines where lines were lost")
+        ->fallthrough()
+        ->callback([&] { words = {"watch"}; })
+        ->add_option("--count", a.watch_count, "Stop after this many lines (0: until interrupted)")
+        ->check(CLI::Range(0L, 1000000000L));
 }
 
 // A field of an object, null when absent (what the daemon sends is read, never trusted to
@@ -185,6 +194,24 @@ std::string experiment_summary(const nlohmann::json& data) {
                 if (f.is_string()) s += "\n  " + f.get<std::string>();
     }
     return s;
+}
+
+// watch: subscribes and prints the stream's lines as they come (each flushed, for a pipe).
+int watch(const Args& a, const nlohmann::json& request) {
+    try {
+        suspd::daemon::ControlClient client(a.socket_path, std::chrono::milliseconds(a.timeout_ms));
+        const suspd::daemon::Reply reply =
+            suspd::daemon::parse_reply(client.request(suspd::daemon::encode_request(request)));
+        if (!reply.ok) {
+            std::cerr << "suspctl: watch refused: " << reply.error << "\n";
+            return kExitRefused;
+        }
+        for (long n = 0; a.watch_count == 0 || n < a.watch_count; ++n) std::cout << client.read_line() << std::endl;
+    } catch (const std::exception& e) {
+        std::cerr << "suspctl: " << e.what() << "\n";
+        return kExitTrouble;
+    }
+    return kExitOk;
 }
 
 // Sends the request and prints the reply; the exit code says how it went.
@@ -239,5 +266,6 @@ int main(int argc, char** argv) {
         std::cerr << "suspctl: " << e.what() << "\n";
         return kExitTrouble;
     }
+    if (request.value("cmd", std::string()) == "subscribe") return watch(a, request);
     return send(a, request);
 }

@@ -143,7 +143,7 @@ TEST_CASE("dispatch refuses malformed requests with a message naming what is wro
         CHECK(refusal(R"({"cmd":null})") == "field \"cmd\" must be a string, got null");
         CHECK(refusal(R"({"cmd":"fly"})") ==
               "unknown cmd \"fly\" (expected one of: status, arm, disarm, reset, controller, gains_set, "
-              "gains_load, record_start, record_stop, experiment_start, experiment_stop)");
+              "gains_load, record_start, record_stop, experiment_start, experiment_stop, subscribe)");
     }
     SECTION("an echoed name is cut to 64 bytes") {
         const std::string msg = refusal(json{{"cmd", std::string(100, 'x')}}.dump());
@@ -247,6 +247,79 @@ TEST_CASE("each request goes to its lane", "[socket][protocol]") {
     CHECK(request_lane("not json") == RequestLane::Immediate);
 }
 
+TEST_CASE("a relay's \"via\" is appended to the origin of every state-changing request", "[socket][protocol]") {
+    const Origin peer{"uid 998 pid 4242"};
+    const std::vector<std::string> lines = {
+        R"({"cmd":"arm","via":"web 127.0.0.1:51234"})",
+        R"({"cmd":"disarm","via":"web 127.0.0.1:51234"})",
+        R"({"cmd":"reset","via":"web 127.0.0.1:51234"})",
+        R"({"cmd":"controller","name":"smc","via":"web 127.0.0.1:51234"})",
+        R"({"cmd":"gains_set","values":{"lambda":"12"},"via":"web 127.0.0.1:51234"})",
+        R"({"via":"web 127.0.0.1:51234","cmd":"gains_load","file":"/g.yaml"})",
+        R"({"cmd":"record_start","file":"a.rec","via":"web 127.0.0.1:51234"})",
+        R"({"cmd":"record_stop","via":"web 127.0.0.1:51234"})",
+        R"({"cmd":"experiment_start","file":"paper-exp-bump","via":"web 127.0.0.1:51234"})",
+        R"({"cmd":"experiment_stop","via":"web 127.0.0.1:51234"})",
+    };
+    for (const std::string& line : lines) {
+        INFO(line);
+        FakeLoop loop;
+        const Reply r = dispatch(loop, line, peer);
+        CHECK(r.ok);
+        REQUIRE(loop.calls().size() == 1);
+        CHECK(loop.last_origin() == "uid 998 pid 4242 via web 127.0.0.1:51234");
+    }
+    SECTION("without it the origin is the peer's") {
+        FakeLoop loop;
+        CHECK(dispatch(loop, R"({"cmd":"arm"})", peer).ok);
+        CHECK(loop.last_origin() == "uid 998 pid 4242");
+    }
+    SECTION("200 bytes and UTF-8 pass") {
+        FakeLoop loop;
+        CHECK(dispatch(loop, json{{"cmd", "arm"}, {"via", std::string(200, 'v')}}.dump(), peer).ok);
+        CHECK(dispatch(loop, R"({"cmd":"arm","via":"web Prüfstand"})", peer).ok);
+        CHECK(loop.last_origin() == "uid 998 pid 4242 via web Prüfstand");
+    }
+}
+
+TEST_CASE("a bad \"via\" is refused naming the field, and status and subscribe take none", "[socket][protocol]") {
+    CHECK(refusal(R"({"cmd":"arm","via":""})") == "field \"via\" of cmd \"arm\" must be 1 to 200 bytes long, got 0");
+    CHECK(refusal(json{{"cmd", "disarm"}, {"via", std::string(201, 'v')}}.dump()) ==
+          "field \"via\" of cmd \"disarm\" must be 1 to 200 bytes long, got 201");
+    CHECK(refusal(R"({"cmd":"reset","via":5})") == "field \"via\" of cmd \"reset\" must be a string, got number");
+    CHECK(refusal(R"({"cmd":"arm","via":null})") == "field \"via\" of cmd \"arm\" must be a string, got null");
+    const std::string control = "field \"via\" of cmd \"gains_set\" must not contain control characters";
+    CHECK(refusal(R"({"cmd":"gains_set","values":{"eta":1},"via":"web\nFAKE"})") == control);
+    CHECK(refusal(R"({"cmd":"gains_set","values":{"eta":1},"via":"a\u0000b"})") == control);
+    CHECK(refusal(R"({"cmd":"gains_set","values":{"eta":1},"via":"a\u007f"})") == control);
+    CHECK(refusal(R"({"cmd":"status","via":"web"})") == "unexpected field \"via\" for cmd \"status\"");
+    CHECK(refusal(R"({"cmd":"subscribe","via":"web"})") == "unexpected field \"via\" for cmd \"subscribe\"");
+}
+
+TEST_CASE("subscribe: its own lane; dispatch alone has no stream to give", "[socket][protocol]") {
+    CHECK(request_lane(R"({"cmd":"subscribe"})") == RequestLane::Subscribe);
+    CHECK(request_lane(R"({"cmd":"subscribe","x":1})") == RequestLane::Subscribe);  // refused there
+    CHECK(refusal(R"({"cmd":"subscribe"})") == "telemetry is not available here");
+    CHECK(refusal(R"({"cmd":"subscribe","rate":5})") == "unexpected field \"rate\" for cmd \"subscribe\"");
+    CHECK(suspd::daemon::check_subscribe(R"({"cmd":"subscribe"})").ok);
+    CHECK(suspd::daemon::check_subscribe("{\"cmd\":\"subscribe\"}\r").ok);
+    CHECK(suspd::daemon::check_subscribe(R"({"cmd":"subscribe","rate":5})").error ==
+          "unexpected field \"rate\" for cmd \"subscribe\"");
+    CHECK_FALSE(suspd::daemon::check_subscribe(R"({"cmd":"status"})").ok);
+    CHECK_FALSE(suspd::daemon::check_subscribe("nope").ok);
+}
+
+TEST_CASE("suspctl watch subscribes", "[socket][protocol]") {
+    CHECK(build_request({"watch"}) == json{{"cmd", "subscribe"}});
+    CHECK(usage_error({"watch", "now"}) == "\"watch\" takes no arguments");
+}
+
+TEST_CASE("suspctl never sends a via", "[socket][protocol]") {
+    for (const auto& words : std::vector<std::vector<std::string>>{
+             {"arm"}, {"disarm"}, {"controller", "smc"}, {"gains", "set", "eta=1"}, {"record", "stop"}})
+        CHECK_FALSE(build_request(words).contains("via"));
+}
+
 TEST_CASE("replies are one line of JSON", "[socket][protocol]") {
     // nlohmann keeps object keys sorted: "data" < "ok", "error" < "ok".
     CHECK(encode_reply(Reply{true, "", json{{"tick", 5}}}) == "{\"data\":{\"tick\":5},\"ok\":true}\n");
@@ -293,7 +366,7 @@ TEST_CASE("suspctl's words become requests", "[socket][protocol]") {
 TEST_CASE("suspctl's bad words are usage errors", "[socket][protocol]") {
     const std::string list =
         "status, arm, disarm, reset, controller NAME, gains set KEY=VALUE..., gains load FILE, record start FILE, "
-        "record stop, experiment start FILE, experiment stop";
+        "record stop, experiment start FILE, experiment stop, watch";
     CHECK(usage_error({}) == "no command given (expected " + list + ")");
     CHECK(usage_error({"fly"}) == "unknown command \"fly\" (expected " + list + ")");
     CHECK(usage_error({"arm", "now"}) == "\"arm\" takes no arguments");

@@ -301,3 +301,29 @@ TEST_CASE("start() prepares the path, and stop() removes the socket", "[socket][
                                            "\" is empty or too long (at most 103 bytes)");
     }
 }
+
+TEST_CASE("a relay's \"via\" reaches the recorded origin after the peer's credentials", "[socket][server]") {
+    TempDir dir;
+    FakeLoop loop;
+    ControlSocket server(dir / "control.sock", loop);
+    server.start();
+    RawConn relay(server.path());
+    REQUIRE(relay.send_all(R"({"cmd":"gains_set","values":{"lambda":"12"},"via":"web 127.0.0.1:51234"})" "\n"));
+    CHECK(parse_reply(relay.read_line()).ok);
+    const std::string me = "uid " + std::to_string(::getuid()) + " pid " + std::to_string(::getpid());
+    CHECK(loop.last_origin() == me + " via web 127.0.0.1:51234");
+    REQUIRE(relay.send_all(R"({"cmd":"arm","via":"bad\u0001"})" "\n"));
+    CHECK(error_of(relay.read_line()) == "field \"via\" of cmd \"arm\" must not contain control characters");
+    CHECK(loop.calls() == Calls{"gains_set lambda=12"});
+}
+
+TEST_CASE("a socket built without telemetry refuses subscribe and keeps serving", "[socket][server]") {
+    TempDir dir;
+    FakeLoop loop;
+    ControlSocket server(dir / "control.sock", loop);
+    server.start();
+    RawConn c(server.path());
+    REQUIRE(c.send_all("{\"cmd\":\"subscribe\"}\n{\"cmd\":\"status\"}\n"));
+    CHECK(error_of(c.read_line()) == "telemetry is not available here");
+    CHECK(parse_reply(c.read_line()).ok);
+}

@@ -9,9 +9,13 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include <atomic>
+#include <thread>
+
 #include "fake_loop.hpp"
 #include "socket_helpers.hpp"
 #include "suspd/service/control_socket.hpp"
+#include "suspd/service/telemetry_hub.hpp"
 
 extern char** environ;
 
@@ -226,5 +230,45 @@ TEST_CASE("suspctl exits 2 on usage errors and when it cannot reach the daemon",
         const Run r = suspctl(dir, {"--help"});
         CHECK(r.code == 0);
         CHECK(r.out.find("gains") != std::string::npos);
+    }
+}
+
+TEST_CASE("suspctl watch prints the telemetry stream's lines", "[socket][suspctl]") {
+    TempDir dir;
+    FakeLoop loop;
+    SECTION("--count N: N lines as the daemon sent them, then exit 0") {
+        suspd::daemon::TelemetryHub hub({1000.0, 200.0, 20.0});
+        ControlSocket server(dir / "control.sock", loop, "", {}, &hub);
+        server.start();
+        std::atomic<bool> stop{false};
+        std::thread publisher([&] {  // suspctl subscribes at some point: keep the lines coming
+            for (int i = 1; !stop; ++i) {
+                hub.publish(json{{"kind", "frame"}, {"n", i}}.dump());
+                std::this_thread::sleep_for(std::chrono::milliseconds(5));
+            }
+        });
+        const Run r = suspctl(dir, {"--socket", server.path(), "watch", "--count", "3"});
+        stop = true;
+        publisher.join();
+        CHECK(r.code == 0);
+        CHECK(r.err.empty());
+        std::istringstream lines(r.out);
+        std::string l;
+        int n = 0, first = -1;
+        while (std::getline(lines, l)) {
+            const json j = json::parse(l);
+            CHECK(j["kind"] == "frame");
+            if (first < 0) first = j["n"];
+            CHECK(j["n"] == first + n);
+            ++n;
+        }
+        CHECK(n == 3);
+    }
+    SECTION("no telemetry: refused, exit 1") {
+        ControlSocket server(dir / "control.sock", loop);
+        server.start();
+        const Run r = suspctl(dir, {"--socket", server.path(), "watch"});
+        CHECK(r.code == 1);
+        CHECK(r.err == "suspctl: watch refused: telemetry is not available here\n");
     }
 }

@@ -8,11 +8,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include "suspd/config/daemon_config.hpp"
-#include "suspd/config/scenario.hpp"
+#include "suspd/config/metric_plant.hpp"
 #include "suspd/control/types.hpp"
 #include "suspd/offline/recorded_config.hpp"
 #include "suspd/offline/report_detail.hpp"
-#include "suspd/sim/plant.hpp"
 
 namespace suspd::daemon::report_detail {
 
@@ -125,26 +124,11 @@ Setup setup_from_header(RecordingReport& rep, std::string_view header, const Rep
         }
     }
 
-    // Rattle space and tyre. The sim backend's plant is the scenario's (the truth the
-    // recorded run saw); on the bench the config's design model gives the sprung mass and
-    // the rattle space is the supervisor's; kt and mu are in no daemon config, so Table 1's.
-    const sim::PlantParams table1{};
-    s.xR = cfg.supervisor.rattle_space;
-    s.tyre = {table1.kt, cfg.model.ms0, table1.mu, table1.g,
-              std::string(have_cfg ? "ms0 of the config's design model" : "ms0 of the default design model") +
-                  "; kt and mu of Table 1, which no daemon config key holds"};
-    if (rep.backend == "sim" && have_cfg) {
-        try {
-            const config::Scenario sc = config::load_scenario(cfg.sim.scenario);
-            s.xR = sc.plant.xR;
-            s.tyre = {sc.plant.kt, sc.plant.ms0, sc.plant.mu, sc.plant.g,
-                      "the plant of scenario " + sc.name + ", which the sim backend ran"};
-        } catch (const std::exception& e) {
-            rep.warnings.push_back("scenario " + cfg.sim.scenario + " does not load here (" + e.what() +
-                                   "): the design model and Table 1 used for the tyre");
-        }
-    }
-    if (!(std::isfinite(s.xR) && s.xR > 0.0)) s.xR = 0.04;
+    // Rattle space and tyre: the same answer the live telemetry gives (metric_plant.hpp).
+    const config::MetricPlant plant = config::metric_plant(cfg, rep.backend, have_cfg);
+    if (!plant.warning.empty()) rep.warnings.push_back(plant.warning);
+    s.xR = plant.xR;
+    s.tyre = {plant.kt, plant.ms, plant.mu, plant.g, plant.source};
 
     // A weighting the rate cannot carry (the Annex A filters need fs well above their
     // 100 Hz band limit): Eq. (46), which any rate can, said so.

@@ -14,12 +14,6 @@
 #include "suspd/protocol/socket_util.hpp"
 
 namespace suspd::daemon {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-}  // namespace
-
 ControlClient::ControlClient(const std::string& path, std::chrono::milliseconds timeout)
     : path_(path), timeout_(timeout) {
     sockaddr_un addr;
@@ -45,26 +39,26 @@ ControlClient::ControlClient(const std::string& path, std::chrono::milliseconds 
 
 ControlClient::~ControlClient() { close_fd(fd_); }
 
+void ControlClient::wait(short events, Clock::time_point deadline, const char* what) {
+    for (;;) {
+        const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now()).count();
+        if (left <= 0)
+            throw ControlClientError(std::string("no ") + what + " from " + path_ + " within " +
+                                     std::to_string(timeout_.count()) + " ms (suspd may be busy or stuck)");
+        pollfd p{fd_, events, 0};
+        const int rc = ::poll(&p, 1, static_cast<int>(std::min<std::int64_t>(left, 60000)));
+        if (rc > 0) return;
+        if (rc < 0 && errno != EINTR) throw ControlClientError("poll on " + path_ + ": " + errno_text(errno));
+    }
+}
+
 std::string ControlClient::request(std::string_view line) {
-    constexpr std::size_t kMaxReply = 16u << 20;  // a reply this big is not a reply
     std::string out(line);
     if (out.empty() || out.back() != '\n') out.push_back('\n');
     const auto deadline = Clock::now() + timeout_;
-    auto wait = [&](short events) {
-        for (;;) {
-            const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now()).count();
-            if (left <= 0)
-                throw ControlClientError("no reply from " + path_ + " within " + std::to_string(timeout_.count()) +
-                                         " ms (suspd may be busy or stuck)");
-            pollfd p{fd_, events, 0};
-            const int rc = ::poll(&p, 1, static_cast<int>(std::min<std::int64_t>(left, 60000)));
-            if (rc > 0) return;
-            if (rc < 0 && errno != EINTR) throw ControlClientError("poll on " + path_ + ": " + errno_text(errno));
-        }
-    };
     if (fd_ < 0) throw ControlClientError("not connected to " + path_);
     for (std::size_t sent = 0; sent < out.size();) {
-        wait(POLLOUT);
+        wait(POLLOUT, deadline, "reply");
         const ssize_t n = ::send(fd_, out.data() + sent, out.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
         if (n < 0) {
             if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
@@ -72,17 +66,29 @@ std::string ControlClient::request(std::string_view line) {
         }
         sent += static_cast<std::size_t>(n);
     }
+    return next_line(deadline, "reply");
+}
+
+std::string ControlClient::read_line() {
+    if (fd_ < 0) throw ControlClientError("not connected to " + path_);
+    return next_line(Clock::now() + timeout_, "line");
+}
+
+std::string ControlClient::next_line(Clock::time_point deadline, const char* what) {
+    constexpr std::size_t kMaxReply = 16u << 20;  // a reply this big is not a reply
     for (;;) {
         if (const std::size_t nl = pending_.find('\n'); nl != std::string::npos) {
             std::string reply = pending_.substr(0, nl);
             pending_.erase(0, nl + 1);
             return reply;
         }
-        if (pending_.size() > kMaxReply) throw ControlClientError("reply from " + path_ + " is too long");
-        wait(POLLIN);
+        if (pending_.size() > kMaxReply) throw ControlClientError(std::string(what) + " from " + path_ + " is too long");
+        wait(POLLIN, deadline, what);
         char buf[4096];
         const ssize_t n = ::recv(fd_, buf, sizeof(buf), MSG_DONTWAIT);
-        if (n == 0) throw ControlClientError(path_ + " closed the connection before replying");
+        if (n == 0)
+            throw ControlClientError(path_ + (std::string_view(what) == "reply" ? " closed the connection before replying"
+                                                                                : " closed the connection"));
         if (n < 0) {
             if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
             throw ControlClientError("reading from " + path_ + ": " + errno_text(errno));

@@ -13,13 +13,24 @@ using nlohmann::json;
 
 constexpr const char* kCommandList =
     "status, arm, disarm, reset, controller, gains_set, gains_load, record_start, record_stop, "
-    "experiment_start, experiment_stop";
+    "experiment_start, experiment_stop, subscribe";
 constexpr const char* kUsageList =
     "status, arm, disarm, reset, controller NAME, gains set KEY=VALUE..., gains load FILE, "
-    "record start FILE, record stop, experiment start FILE, experiment stop";
+    "record start FILE, record stop, experiment start FILE, experiment stop, watch";
 
 // Longest experiment file the daemon is asked to open (PATH_MAX on Linux, with its NUL).
 constexpr std::size_t kMaxPathBytes = 4095;
+// Longest "via" a relaying client may add to its origin.
+constexpr std::size_t kMaxViaBytes = 200;
+
+// The requests that change something: the ones a relay (the web page's process) may say
+// it relays, so the recorded origin names who really asked.
+bool takes_via(std::string_view cmd) {
+    for (std::string_view c : {"arm", "disarm", "reset", "controller", "gains_set", "gains_load", "record_start",
+                               "record_stop", "experiment_start", "experiment_stop"})
+        if (cmd == c) return true;
+    return false;
+}
 
 // A client's string echoed in a message, quoted and cut to a readable length (on a UTF-8
 // character boundary, so the reply stays valid UTF-8).
@@ -41,13 +52,14 @@ Reply refuse(std::string message) {
 // The fields of one request, checked against what its cmd allows.
 class Request {
 public:
-    Request(const json& j, std::string cmd) : j_(j), cmd_(std::move(cmd)) {}
+    Request(const json& j, std::string cmd) : j_(j), cmd_(std::move(cmd)), via_ok_(takes_via(cmd_)) {}
 
-    // The first field not in `allowed` (besides "cmd"), as an error; empty if none.
+    // The first field not in `allowed` (besides "cmd", and "via" where it may be), as an
+    // error; empty if none.
     std::string unexpected(std::initializer_list<std::string_view> allowed) const {
         for (const auto& item : j_.items()) {
             const std::string& key = item.key();
-            if (key == "cmd") continue;
+            if (key == "cmd" || (key == "via" && via_ok_)) continue;
             bool ok = false;
             for (std::string_view a : allowed) ok = ok || key == a;
             if (!ok) return "unexpected field " + in_quotes(key) + " for cmd " + in_quotes(cmd_);
@@ -93,6 +105,31 @@ public:
         return value;
     }
 
+    // "via", when given: `from` with " via <text>" appended. 1..200 bytes, no control
+    // characters (it is written into the recording's events and the log).
+    Origin origin(const Origin& from, std::string& error) const {
+        const auto it = j_.find("via");
+        if (!via_ok_ || it == j_.end()) return from;
+        const std::string what = "field \"via\" of cmd " + in_quotes(cmd_);
+        if (!it->is_string()) {
+            error = what + " must be a string, got " + it->type_name();
+            return from;
+        }
+        const std::string& via = it->get_ref<const std::string&>();
+        if (via.empty() || via.size() > kMaxViaBytes) {
+            error = what + " must be 1 to " + std::to_string(kMaxViaBytes) + " bytes long, got " +
+                    std::to_string(via.size());
+            return from;
+        }
+        for (const char c : via) {
+            if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+                error = what + " must not contain control characters";
+                return from;
+            }
+        }
+        return Origin{from.who + " via " + via};
+    }
+
     // "values": an object of key -> string or number (numbers are passed on as JSON writes them).
     std::map<std::string, std::string> values(std::string& error) const {
         std::map<std::string, std::string> kv;
@@ -128,6 +165,7 @@ public:
 private:
     const json& j_;
     std::string cmd_;
+    bool via_ok_;
 };
 
 // Calls the CommandHandler; what it throws becomes a refusal carrying its message, and a
@@ -147,13 +185,15 @@ Reply call(const std::string& cmd, F&& f) {
     return r;
 }
 
-Reply dispatch_object(CommandHandler& loop, const json& j, const Origin& from) {
+Reply dispatch_object(CommandHandler& loop, const json& j, const Origin& caller) {
     const auto cmd_it = j.find("cmd");
     if (cmd_it == j.end()) return refuse("missing field \"cmd\"");
     if (!cmd_it->is_string()) return refuse(std::string("field \"cmd\" must be a string, got ") + cmd_it->type_name());
     const std::string cmd = cmd_it->get<std::string>();
     const Request req(j, cmd);
     std::string error;
+    const Origin from = req.origin(caller, error);
+    if (!error.empty()) return refuse(error);
 
     // Commands without arguments.
     using Method = Reply (CommandHandler::*)(const Origin&);
@@ -171,6 +211,11 @@ Reply dispatch_object(CommandHandler& loop, const json& j, const Origin& from) {
     if (const auto it = plain.find(cmd); it != plain.end()) {
         if (error = req.unexpected({}); !error.empty()) return refuse(error);
         return call(cmd, [&] { return (loop.*(it->second))(from); });
+    }
+    if (cmd == "subscribe") {
+        // The control socket's server answers a subscribe itself when it has a stream.
+        if (error = req.unexpected({}); !error.empty()) return refuse(error);
+        return refuse(kNoTelemetry);
     }
     if (cmd == "controller") {
         if (error = req.unexpected({"name"}); !error.empty()) return refuse(error);
@@ -206,6 +251,18 @@ std::string one_line(const json& j) {
 }
 
 }  // namespace
+
+Reply check_subscribe(const std::string& line) {
+    std::string_view text(line);
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    const json j = json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return refuse("a subscribe request must be a JSON object");
+    const auto it = j.find("cmd");
+    if (it == j.end() || !it->is_string() || it->get_ref<const std::string&>() != "subscribe")
+        return refuse("not a subscribe request");
+    if (const std::string error = Request(j, "subscribe").unexpected({}); !error.empty()) return refuse(error);
+    return Reply{};
+}
 
 Reply dispatch(CommandHandler& loop, const std::string& line, const Origin& from) {
     std::string_view text(line);
@@ -253,6 +310,10 @@ nlohmann::json build_request(const std::vector<std::string>& words) {
     if (w0 == "status" || w0 == "arm" || w0 == "disarm" || w0 == "reset") {
         no_args(w0);
         return json{{"cmd", w0}};
+    }
+    if (w0 == "watch") {  // the telemetry stream (suspctl prints its lines)
+        no_args(w0);
+        return json{{"cmd", "subscribe"}};
     }
     if (w0 == "controller") {
         if (nargs != 1 || words[1].empty())
@@ -330,6 +391,7 @@ RequestLane request_lane(const std::string& line) noexcept {
         // Stopping an experiment brings the road home: it goes first, as a disarm does.
         if (cmd == "disarm" || cmd == "experiment_stop") return RequestLane::LoopUrgent;
         if (cmd == "arm" || cmd == "reset" || cmd == "controller" || cmd == "gains_set") return RequestLane::Loop;
+        if (cmd == "subscribe") return RequestLane::Subscribe;
         // An experiment's start reads its file (and a gains file) and opens a recording.
         if (cmd == "gains_load" || cmd == "record_start" || cmd == "record_stop" || cmd == "experiment_start")
             return RequestLane::Files;

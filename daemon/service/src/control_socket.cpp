@@ -57,8 +57,9 @@ gid_t group_id(const std::string& name, const std::string& path) {
 
 // ---------------------------------------------------------------- server
 
-ControlSocket::ControlSocket(std::string path, CommandHandler& loop, std::string group, ControlSocketLimits limits)
-    : path_(std::move(path)), loop_(loop), group_(std::move(group)), limits_(limits) {}
+ControlSocket::ControlSocket(std::string path, CommandHandler& loop, std::string group, ControlSocketLimits limits,
+                             TelemetryHub* hub)
+    : path_(std::move(path)), loop_(loop), group_(std::move(group)), limits_(limits), hub_(hub) {}
 
 ControlSocket::~ControlSocket() { stop(); }
 
@@ -150,7 +151,7 @@ void ControlSocket::stop() noexcept {
 
 void ControlSocket::serve() noexcept {
     try {
-        detail::SocketServer(listen_fd_, wake_fd_, path_, loop_, limits_).run();
+        detail::SocketServer(listen_fd_, wake_fd_, path_, loop_, limits_, hub_).run();
     } catch (const std::exception& e) {
         spdlog::critical("control socket {}: server failed to start: {}", path_, e.what());
     }

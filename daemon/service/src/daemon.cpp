@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "suspd/config/metric_plant.hpp"
 #include "suspd/config/scenario.hpp"
 #include "suspd/service/backend.hpp"
 #include "suspd/service/exit_codes.hpp"
@@ -27,6 +28,15 @@ Recorder::Options recorder_options(const config::RecordingSettings& r) {
     o.tick_capacity = static_cast<std::size_t>(r.queue_ticks);
     o.block_ticks = static_cast<std::size_t>(r.block_ticks);
     o.sync_interval = std::chrono::milliseconds(std::llround(r.sync_s * 1000.0));
+    return o;
+}
+
+// The telemetry's rates and the plant its metrics are normalised by (the report's).
+TelemetryOptions telemetry_options(const config::DaemonConfig& cfg, const std::string& backend) {
+    TelemetryOptions o;
+    o.rate_hz = cfg.loop.rate_hz;
+    o.plant = config::metric_plant(cfg, backend);
+    o.weighting = cfg.metrics_weighting;
     return o;
 }
 
@@ -127,6 +137,9 @@ Daemon::Daemon(const config::DaemonConfig& cfg, const DaemonOptions& opt)
       lock_(instance_lock_path(cfg.socket.path)),
       daq_{open_daq(cfg_, backend_, opt.replay_from)},
       recorder_(recorder_options(cfg.recording)),
+      hub_(Telemetry::stream_info(telemetry_options(cfg_, backend_))),
+      telemetry_(telemetry_options(cfg_, backend_), hub_),
+      tee_(&recorder_, &telemetry_),
       header_(daemon_header(cfg, backend_, &daq_.daq->ai_slots(), opt)) {
     for (const auto& w : daq_.daq->warnings()) spdlog::warn("{}", w);
 
@@ -144,7 +157,8 @@ Daemon::Daemon(const config::DaemonConfig& cfg, const DaemonOptions& opt)
     proc.fifo_priority = 0;
     proc.check_preempt_rt = backend_ == "comedi";
     RtReport rt = apply_rt_setup(proc);
-    loop_ = std::make_unique<RtLoop>(*pipe_, &recorder_, clock_, loop_options(cfg_, opt_));
+    telemetry_.start();  // before the loop, stopped after it has joined
+    loop_ = std::make_unique<RtLoop>(*pipe_, &tee_, clock_, loop_options(cfg_, opt_));
     const RtReport thread_rt = loop_->start();
     rt.steps.insert(rt.steps.end(), thread_rt.steps.begin(), thread_rt.steps.end());
     check_realtime(std::move(rt));
@@ -154,7 +168,8 @@ Daemon::Daemon(const config::DaemonConfig& cfg, const DaemonOptions& opt)
     commands_ = std::make_unique<LoopCommands>(*loop_, recorder_, cfg_, header_);
     commands_->set_report_maker(opt_.report_maker);
     try {
-        socket_ = std::make_unique<ControlSocket>(cfg_.socket.path, *commands_, cfg_.socket.group);
+        socket_ = std::make_unique<ControlSocket>(cfg_.socket.path, *commands_, cfg_.socket.group, ControlSocketLimits{},
+                                                  &hub_);
         socket_->start();
     } catch (const std::exception& e) {
         throw StartupError(kExitBadInput, std::string("control socket: ") + e.what());
@@ -266,6 +281,7 @@ int Daemon::shut_down(const std::string& exit_reason) {
     socket_.reset();
     loop_->request_stop();
     loop_->join();
+    telemetry_.stop();  // the loop's last records published; nobody is subscribed any more
     commands_->pump_after_stop();  // before the recording closes: its end mark goes in
     daq_.daq->safe();
     int rc = kExitOk;

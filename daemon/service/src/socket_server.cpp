@@ -32,8 +32,14 @@ Origin peer_of(int fd) {
 }  // namespace
 
 SocketServer::SocketServer(int listen_fd, int wake_fd, const std::string& path, CommandHandler& handler,
-                           const ControlSocketLimits& limits)
-    : listen_fd_(listen_fd), wake_fd_(wake_fd), path_(path), handler_(handler), limits_(limits), lanes_(handler) {}
+                           const ControlSocketLimits& limits, TelemetryHub* hub)
+    : listen_fd_(listen_fd),
+      wake_fd_(wake_fd),
+      path_(path),
+      handler_(handler),
+      limits_(limits),
+      lanes_(handler),
+      hub_(hub) {}
 
 void SocketServer::run() noexcept {
     for (;;) {
@@ -55,8 +61,16 @@ bool SocketServer::poll_once() {
     fds.push_back({wake_fd_, POLLIN, 0});
     fds.push_back({listen_fd_, POLLIN, 0});
     fds.push_back({lanes_.wake_fd(), POLLIN, 0});
-    for (const Client& c : clients_)
-        fds.push_back({c.fd, static_cast<short>(c.in_flight ? 0 : !c.out.empty() ? POLLOUT : POLLIN), 0});
+    fds.push_back({hub_ != nullptr ? hub_->wake_fd() : -1, POLLIN, 0});  // poll skips a negative fd
+    constexpr std::size_t kFirstClient = 4;
+    for (const Client& c : clients_) {
+        // A subscriber is always read (its hang-up ends the stream), and written when it has lines.
+        const short ev = c.subscribed ? static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT))
+                         : c.in_flight ? 0
+                         : !c.out.empty() ? POLLOUT
+                                          : POLLIN;
+        fds.push_back({c.fd, ev, 0});
+    }
     if (::poll(fds.data(), fds.size(), timeout_ms(Clock::now())) < 0) {
         if (errno == EINTR) return true;
         spdlog::error("control socket {}: poll: {}; retrying", path_, errno_text(errno));
@@ -65,13 +79,21 @@ bool SocketServer::poll_once() {
     }
     if (fds[0].revents != 0) return false;  // stop()
     if (fds[2].revents & POLLIN) collect();
+    if (fds[3].revents & POLLIN) {
+        hub_->drain_wake();
+        stream_all();
+    }
     for (std::size_t i = 0; i < clients_.size(); ++i) {
         Client& c = clients_[i];
-        const short rev = fds[i + 3].revents;
-        if (rev & POLLOUT)
+        const short rev = fds[i + kFirstClient].revents;
+        if (c.subscribed) {
+            if (rev & POLLOUT) flush(c);
+            if (!c.dead && (rev & (POLLIN | POLLHUP | POLLERR))) receive(c);
+        } else if (rev & POLLOUT) {
             flush(c);
-        else if (rev & (POLLIN | POLLHUP | POLLERR))
+        } else if (rev & (POLLIN | POLLHUP | POLLERR)) {
             receive(c);
+        }
         if (!c.dead && !c.out.empty()) flush(c);  // most replies fit the socket buffer at once
         if (!c.dead) expire(c, Clock::now());
     }
@@ -89,7 +111,7 @@ SocketServer::Clock::time_point SocketServer::idle_since(const Client& c) const 
 int SocketServer::timeout_ms(Clock::time_point now) const {
     int ms = -1;
     for (const Client& c : clients_) {
-        if (c.in_flight) continue;
+        if (c.in_flight || (c.subscribed && c.out.empty())) continue;
         const auto since = c.out.empty() ? idle_since(c) : c.last_activity;
         const auto left = std::chrono::ceil<std::chrono::milliseconds>(since + limits_.client_timeout - now);
         const int m = static_cast<int>(std::clamp<std::int64_t>(left.count(), 0, 60000));
@@ -99,7 +121,8 @@ int SocketServer::timeout_ms(Clock::time_point now) const {
 }
 
 void SocketServer::expire(Client& c, Clock::time_point now) {
-    if (c.in_flight) return;
+    // A subscriber with nothing to read is waiting for the stream, not idle.
+    if (c.in_flight || (c.subscribed && c.out.empty())) return;
     const auto since = c.out.empty() ? idle_since(c) : c.last_activity;
     if (now - since < limits_.client_timeout) return;
     if (!c.in.empty() && c.out.empty())
@@ -137,7 +160,7 @@ bool SocketServer::admit() {
     const auto now = Clock::now();
     Client* idlest = nullptr;
     for (Client& c : clients_) {
-        if (c.in_flight || !c.out.empty() || now - idle_since(c) < limits_.evict_idle_after) continue;
+        if (c.subscribed || c.in_flight || !c.out.empty() || now - idle_since(c) < limits_.evict_idle_after) continue;
         if (idlest == nullptr || idle_since(c) < idle_since(*idlest)) idlest = &c;
     }
     if (idlest == nullptr) return false;
@@ -158,6 +181,7 @@ void SocketServer::receive(Client& c) {
         if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) c.dead = true;
         return;
     }
+    if (c.subscribed) return;  // a subscriber's bytes are read and discarded; they are not reading
     const auto now = Clock::now();
     if (c.in.empty()) c.line_started = now;
     c.in.append(buf, static_cast<std::size_t>(n));
@@ -168,6 +192,7 @@ void SocketServer::receive(Client& c) {
 // Turns complete lines into replies, one at a time: the next line waits until the
 // previous reply has gone, so a client that pipelines without reading is throttled.
 void SocketServer::advance(Client& c) {
+    if (c.subscribed) return;  // the stream is all it gets now
     while (c.out.empty() && !c.in_flight && !c.close_after_flush) {
         const std::size_t nl = c.in.find('\n');
         if (nl == std::string::npos ? c.in.size() > limits_.max_line : nl > limits_.max_line) {
@@ -183,6 +208,10 @@ void SocketServer::advance(Client& c) {
         c.in.erase(0, nl + 1);
         c.line_started = Clock::now();  // the rest, if any, is the next line
         const RequestLane lane = request_lane(line);
+        if (lane == RequestLane::Subscribe) {
+            subscribe(c, line);
+            return;
+        }
         if (lane != RequestLane::Immediate) {
             c.in_flight = true;
             lanes_.submit(lane, c.id, std::move(line), c.origin);
@@ -191,6 +220,78 @@ void SocketServer::advance(Client& c) {
         c.out = encode_reply(dispatch(handler_, line, c.origin));
         c.out_sent = 0;
     }
+}
+
+std::size_t SocketServer::subscribers() const noexcept {
+    std::size_t n = 0;
+    for (const Client& c : clients_) n += c.subscribed && !c.dead ? 1 : 0;
+    return n;
+}
+
+void SocketServer::subscribe(Client& c, const std::string& line) {
+    c.out_sent = 0;
+    if (hub_ == nullptr) {  // dispatch checks the fields, then says there is no stream here
+        c.out = encode_reply(dispatch(handler_, line, c.origin));
+        return;
+    }
+    Reply r = check_subscribe(line);
+    if (r.ok && subscribers() >= limits_.max_subscribers) {
+        r.ok = false;
+        r.error = "too many telemetry subscribers (" + std::to_string(limits_.max_subscribers) +
+                  " at once); try again later";
+    }
+    if (!r.ok) {
+        c.out = encode_reply(r);
+        return;
+    }
+    const TelemetryStreamInfo& info = hub_->info();
+    r.data = {{"stream", "telemetry"}, {"rate_hz", info.rate_hz}, {"points_hz", info.points_hz}, {"frame_hz", info.frame_hz}};
+    c.out = encode_reply(r);
+    c.subscribed = true;
+    c.seq = hub_->last_seq();  // from now on: no history
+    c.missed = 0;
+    c.in.clear();
+    c.last_activity = Clock::now();
+}
+
+void SocketServer::stream_all() {
+    for (Client& c : clients_)
+        if (c.subscribed && !c.dead) stream(c);
+}
+
+void SocketServer::stream(Client& c) {
+    std::uint64_t missed = 0;
+    c.seq = hub_->since(c.seq, batch_, missed);
+    c.missed += missed;
+    const auto now = Clock::now();
+    for (const TelemetryHub::Line& line : batch_) queue_line(c, *line, now);
+    batch_.clear();
+}
+
+// Appends one line to a subscriber's unsent bytes, unless that would take them past the
+// backlog cap: then the line is lost to this subscriber alone (counted, and a gap line
+// goes before the next one it gets).
+void SocketServer::queue_line(Client& c, const std::string& line, Clock::time_point now) {
+    constexpr std::size_t kGapRoom = 48;  // a gap line's worst size
+    const std::size_t backlog = c.out.size() - c.out_sent;
+    if (backlog + line.size() + 1 + (c.missed > 0 ? kGapRoom : 0) > limits_.max_subscriber_backlog) {
+        ++c.missed;
+        return;
+    }
+    if (c.out.empty()) {
+        c.out_sent = 0;
+        c.last_activity = now;  // its read timeout runs from when it has something to read
+    } else if (c.out_sent >= c.out.size() / 2) {
+        c.out.erase(0, c.out_sent);  // a slow reader never catches up fully: keep the buffer bounded
+        c.out_sent = 0;
+    }
+    if (c.missed > 0) {
+        c.out += gap_line(c.missed);
+        c.out += '\n';
+        c.missed = 0;
+    }
+    c.out += line;
+    c.out += '\n';
 }
 
 void SocketServer::collect() {

@@ -26,8 +26,15 @@ public:
     // Sends one request line (a '\n' is added if missing) and returns the reply line
     // without its '\n'. Each call has `timeout` to complete. Throws ControlClientError.
     std::string request(std::string_view line);
+    // The next line the server sends without its '\n' (after a subscribe: the stream's),
+    // within `timeout`. Throws ControlClientError (also when the server closed).
+    std::string read_line();
 
 private:
+    using Clock = std::chrono::steady_clock;
+    void wait(short events, Clock::time_point deadline, const char* what);
+    std::string next_line(Clock::time_point deadline, const char* what);
+
     std::string path_;
     std::chrono::milliseconds timeout_;
     int fd_ = -1;

@@ -7,7 +7,21 @@
 //             {"cmd":"gains_load","file":"/path"}
 //             {"cmd":"record_start","file":"/path"} {"cmd":"record_stop"}
 //             {"cmd":"experiment_start","file":"NAME or /path"} {"cmd":"experiment_stop"}
+//             {"cmd":"subscribe"}
 //   replies   {"ok":true,"data":...}  or  {"ok":false,"error":"..."}
+//
+// Every request that changes something (all but status and subscribe) may carry
+// "via":"<text>" (1..200 bytes, no control characters): a relay such as `suspd web` names
+// whom it relays for, and the recorded origin reads "uid 998 pid 4242 via web 127.0.0.1:5123".
+// suspctl never sends it.
+//
+// subscribe: the reply {"ok":true,"data":{"stream":"telemetry","rate_hz":..,"points_hz":..,
+// "frame_hz":..}} is followed by the live telemetry, one JSON object per '\n'-terminated line
+// (telemetry_encoder.hpp in the service room): {"kind":"frame",...} at frame_hz,
+// {"kind":"stats",...} once a second, and {"kind":"gap","lines":N} where N lines were lost
+// to this subscriber (it fell behind). The connection then takes no more requests: what the
+// client sends is read and discarded. A subscriber that reads nothing for the client timeout
+// is disconnected.
 //
 // Unknown fields are refused (a typo must not be silently ignored). File paths travel
 // verbatim: the daemon decides what a relative path is relative to. An experiment's file
@@ -38,8 +52,15 @@ namespace suspd::daemon {
 Reply dispatch(CommandHandler& loop, const std::string& line, const Origin& from = Origin{});
 // Which queue a request line belongs on (the server answers status at once, keeps file
 // work apart from the loop commands, and puts disarm first). Never throws.
-enum class RequestLane { Immediate, Loop, LoopUrgent, Files };
+// Subscribe: the server streams to the client itself (dispatch only refuses it, for want of
+// a stream: kNoTelemetry).
+enum class RequestLane { Immediate, Loop, LoopUrgent, Files, Subscribe };
 RequestLane request_lane(const std::string& line) noexcept;
+
+// A subscribe request line checked: ok (data null), or why it is refused (a field it may
+// not have). Never throws (short of std::bad_alloc).
+Reply check_subscribe(const std::string& line);
+inline constexpr const char* kNoTelemetry = "telemetry is not available here";
 
 // The reply as one line of JSON, '\n'-terminated. Invalid UTF-8 in strings is replaced
 // (U+FFFD) rather than thrown on, so an echoed garbage byte cannot kill the server.

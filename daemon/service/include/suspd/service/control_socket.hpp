@@ -33,13 +33,22 @@ struct ControlSocketLimits {
     // When every slot is taken, a client idle (or stuck mid-line) for this long is closed
     // to admit the newcomer, so idle connections cannot lock suspctl out.
     std::chrono::milliseconds evict_idle_after{1000};
+    // Telemetry subscribers (subscribe, control_protocol.hpp): at most this many at once (they
+    // count toward max_clients, and are never evicted as idle), each with at most this many
+    // bytes sent to it and not yet read; lines beyond are lost to it (a gap line says how many).
+    std::size_t max_subscribers = 8;
+    std::size_t max_subscriber_backlog = 256 * 1024;
 };
+
+class TelemetryHub;
 
 class ControlSocket {
 public:
     // `group`: chown the socket to this group (by name) so its members may connect; empty:
-    // leave the daemon's group. Nothing happens until start().
-    ControlSocket(std::string path, CommandHandler& loop, std::string group = {}, ControlSocketLimits limits = {});
+    // leave the daemon's group. `hub`: the telemetry its subscribers are streamed (null: subscribe
+    // is refused); it outlives the socket. Nothing happens until start().
+    ControlSocket(std::string path, CommandHandler& loop, std::string group = {}, ControlSocketLimits limits = {},
+                  TelemetryHub* hub = nullptr);
     ~ControlSocket();  // stop()
     ControlSocket(const ControlSocket&) = delete;
     ControlSocket& operator=(const ControlSocket&) = delete;
@@ -63,6 +72,7 @@ private:
     CommandHandler& loop_;
     std::string group_;
     ControlSocketLimits limits_;
+    TelemetryHub* hub_;
     int listen_fd_ = -1;
     int wake_fd_ = -1;  // eventfd: stop() writes, the server's poll() wakes
     dev_t dev_ = 0;     // identity of the socket file we created, so stop() removes only ours

@@ -1,7 +1,8 @@
 // `suspd run` as an object: its members are built in the order of the start-up sequence
 // (the checks that open nothing, startup_checks.hpp; signals, the instance lock, DAQ at its
-// safe voltage and the fatal-signal handlers, pipeline, recorder, real-time set-up and loop
-// thread, loop commands, control socket) and torn down in reverse, so every way out — a
+// safe voltage and the fatal-signal handlers, pipeline, recorder, the live telemetry and its
+// thread, real-time set-up and loop thread, loop commands, control socket) and torn down in
+// reverse, so every way out — a
 // start-up failure, a stop signal, an exception — stops the loop on a safe tick, drains the
 // recording and leaves the valve at its safe voltage.
 #pragma once
@@ -14,11 +15,14 @@
 #include "suspd/realtime/loop_timer.hpp"
 #include "suspd/realtime/pipeline.hpp"
 #include "suspd/realtime/rt_loop.hpp"
+#include "suspd/realtime/tick_tee.hpp"
 #include "suspd/recording/recorder.hpp"
 #include "suspd/service/control_socket.hpp"
 #include "suspd/service/instance_lock.hpp"
 #include "suspd/service/loop_commands.hpp"
 #include "suspd/service/signals.hpp"
+#include "suspd/service/telemetry.hpp"
+#include "suspd/service/telemetry_hub.hpp"
 
 namespace suspd::daemon {
 
@@ -74,6 +78,11 @@ private:
     DaqHolder daq_;
     std::unique_ptr<Pipeline> pipe_;
     Recorder recorder_;
+    // The loop's records go to the recorder and the live telemetry (always on: it is cheap,
+    // and `suspctl watch` and `suspd web` read it through the socket's subscribe).
+    TelemetryHub hub_;
+    Telemetry telemetry_;
+    TickTee tee_;
     std::string header_;
     MonotonicClock clock_;
     std::unique_ptr<RtLoop> loop_;
