@@ -33,6 +33,8 @@ install(DIRECTORY ${top}/config/experiments DESTINATION ${CMAKE_INSTALL_DATADIR}
 install(FILES ${top}/sim/report_figure.py DESTINATION ${CMAKE_INSTALL_DATADIR}/suspd)
 
 install(FILES suspd.service DESTINATION ${SUSPD_UNITDIR})
+# `suspd web`, the browser page: installed, not enabled (systemctl enable --now suspd-web).
+install(FILES suspd-web.service DESTINATION ${SUSPD_UNITDIR})
 install(FILES device-timeout.conf DESTINATION ${SUSPD_UNITDIR}/dev-comedi0.device.d RENAME suspd.conf)
 install(FILES suspd.sysusers DESTINATION lib/sysusers.d RENAME suspd.conf)
 install(FILES suspd.tmpfiles DESTINATION lib/tmpfiles.d RENAME suspd.conf)
@@ -93,9 +95,10 @@ observer with a sliding-mode controller and writes the valve voltage; the valve
 is put back to its safe voltage on every exit and fault path.
 
 The package holds the daemon (suspd run), the simulated bench (suspd sim), the
-control-socket client suspctl, a hardened systemd unit, and the sysusers,
-tmpfiles and udev snippets that let the unprivileged suspd user drive the card.
-The service is not enabled on installation.]=])
+control-socket client suspctl, a live scope and gain panel for a browser
+(suspd web), hardened systemd units, and the sysusers, tmpfiles and udev
+snippets that let the unprivileged suspd user drive the card. The services are
+not enabled on installation.]=])
 set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)

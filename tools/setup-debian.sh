@@ -15,7 +15,7 @@ PKGS=(
   # The Debian package (cmake --build build --target package) and its tests: dpkg-shlibdeps and
   # file for CPack's Depends, lintian, systemd-analyze for the unit.
   dpkg-dev file lintian systemd
-  # suspd web: the HTTP server (header-only, server-sent events), Node.js and npm for the
+  # suspd web: the HTTP server (cpp-httplib, server-sent events), Node.js and npm for the
   # page's plotting library (uPlot, embedded at build time) and Chromium for the browser tests.
   libcpp-httplib-dev chromium
 )

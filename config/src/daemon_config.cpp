@@ -6,6 +6,7 @@
 #include "schema.hpp"
 #include "suspd/config/plant_file.hpp"
 #include "suspd/config/scenario.hpp"
+#include "suspd/config/web_listen.hpp"
 
 namespace suspd::config {
 
@@ -141,6 +142,33 @@ void read_metrics_section(Reader& top, DaemonConfig& c) {
     met.finish();
 }
 
+void read_web(Reader& top, DaemonConfig& c) {
+    Reader web = top.section("web");
+    // YAML reads an unquoted [::1]:8080 as a list: say what to write instead of "expected a string".
+    if (const YAML::Node& n = web.node(); n && n.IsMap() && n["listen"] && n["listen"].IsSequence())
+        web.fail("listen", "an IPv6 address must be quoted: listen: \"[::1]:8080\"");
+    c.web.listen = web.string("listen", c.web.listen);
+    c.web.token_file = web.string("token_file", c.web.token_file);
+    if (!c.web.token_file.empty()) {
+        // Relative to the file that names it, as gains_file. Read by `suspd web` at start,
+        // not here: the daemon itself has no business with it.
+        const std::filesystem::path tf(c.web.token_file);
+        if (tf.is_relative())
+            c.web.token_file = (std::filesystem::path(web.file_of("token_file")).parent_path() / tf).string();
+    }
+    if (!c.web.listen.empty()) {
+        std::string why;
+        const auto addr = parse_web_listen(c.web.listen, &why);
+        if (!addr) web.fail("listen", why);
+        // Anyone who can reach the port can arm the bench: off this machine, only with a token.
+        if (!addr->loopback && c.web.token_file.empty())
+            web.fail("listen", "'" + c.web.listen +
+                                   "' is reachable from other machines: set web.token_file too (a file "
+                                   "holding a secret of at least 16 characters, chmod 600)");
+    }
+    web.finish();
+}
+
 // Where each of kNamedKeys was set, for the start-up refusals that name it.
 void note_origins(const detail::ConfigTree& tree, const std::string& path, DaemonConfig& c) {
     const YAML::Node& root = tree.root;  // const: a lookup must not insert the key
@@ -173,6 +201,7 @@ DaemonConfig load(const std::string& path, const std::vector<Override>& sets) {
     read_supervisor(top, c.supervisor);
     read_service(top, c);
     read_metrics_section(top, c);
+    read_web(top, c);
     top.finish();
     note_origins(tree, path, c);
     // What a recording keeps: the config in force, in one piece; gains_file as resolved,

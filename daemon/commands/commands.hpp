@@ -90,4 +90,13 @@ struct ExportArgs {
 void add_export_command(CLI::App& app, ExportArgs& args);
 int run_export_command(const ExportArgs& args);
 
+struct WebArgs {
+    std::string config;
+    std::vector<std::string> sets;
+    std::string assets;  // serve the page's files from here (page development)
+};
+// `suspd web --config FILE`: the browser's live scope and gain panel (web.listen).
+void add_web_command(CLI::App& app, WebArgs& args);
+int run_web_command(const WebArgs& args);
+
 }  // namespace suspd::daemon

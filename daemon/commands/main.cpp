@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     ReplayArgs replay;
     ReportArgs report;
     ExportArgs exp;
+    WebArgs web;
     add_sim_command(app, sim);
     add_run_command(app, run);
     add_safe_output_command(app, safe);
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
     add_replay_command(app, replay);
     add_report_command(app, report);
     add_export_command(app, exp);
+    add_web_command(app, web);
     IdentifyArgs& identify = add_identify_command(app);
     TuneArgs& tune = add_tune_command(app);
     ExperimentArgs& experiment = add_experiment_command(app);
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("identify")) return run_identify_command(identify);
         if (app.got_subcommand("tune")) return run_tune_command(tune);
         if (app.got_subcommand("experiment")) return run_experiment_command(experiment);
+        if (app.got_subcommand("web")) return run_web_command(web);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "suspd: %s\n", e.what());
         return kExitRunFailed;

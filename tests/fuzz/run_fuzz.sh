@@ -21,6 +21,7 @@ build=$(cd "$1" && pwd)
 target=$2
 seconds=${3:-30}
 targets=(fuzz_config_loader fuzz_overrides fuzz_protocol fuzz_recording fuzz_tune_args)
+targets+=(fuzz_web_command fuzz_web_listen)
 cxx=${SUSPD_FUZZ_CXX:-clang++}
 
 build_targets() {

@@ -25,6 +25,7 @@ root=$tmp/root
   for f in "$src"/config/experiments/*; do echo "-rw-r--r-- ./usr/share/suspd/experiments/${f##*/}"; done
   echo "-rw-r--r-- ./usr/share/suspd/report_figure.py"
   echo "-rw-r--r-- ./lib/systemd/system/suspd.service"
+  echo "-rw-r--r-- ./lib/systemd/system/suspd-web.service"
   echo "-rw-r--r-- ./lib/systemd/system/dev-comedi0.device.d/suspd.conf"
   echo "-rw-r--r-- ./lib/udev/rules.d/90-suspd-comedi.rules"
   echo "-rw-r--r-- ./usr/lib/sysusers.d/suspd.conf"
@@ -53,6 +54,7 @@ awk '$2 != "root/root" { print }' "$tmp/listing" > "$tmp/owners"
 # Shipped verbatim from the source tree.
 same() { cmp -s "$src/$1" "$root/$2" || fail "$2 differs from $1"; }
 same systemd/suspd.service lib/systemd/system/suspd.service
+same systemd/suspd-web.service lib/systemd/system/suspd-web.service
 same systemd/device-timeout.conf lib/systemd/system/dev-comedi0.device.d/suspd.conf
 same systemd/90-suspd-comedi.rules lib/udev/rules.d/90-suspd-comedi.rules
 same systemd/suspd.sysusers usr/lib/sysusers.d/suspd.conf
@@ -119,7 +121,7 @@ depends=$(field Depends)
 echo "Depends: $depends"
 # The package names alone (no version constraints), one a line.
 names=$(tr ',|' '\n' <<< "$depends" | sed 's/^ *//; s/[ (].*//')
-for p in libc6 libstdc++6 libcomedi0 libyaml-cpp libspdlog libfmt systemd udev procps; do
+for p in libc6 libstdc++6 libcomedi0 libyaml-cpp libspdlog libfmt libcpp-httplib systemd udev procps; do
   # the name itself, or with its soname version (libyaml-cpp0.7, libspdlog1.10-fmt9)
   found=0
   while read -r n; do [[ $n =~ ^"$p"([0-9].*)?$ ]] && found=1; done <<< "$names"

@@ -1,6 +1,6 @@
 #!/bin/sh
-# check_unit_verify.sh DEB: `systemd-analyze verify --root=` on the packaged unit and the card's
-# device drop-in, in a temporary root holding the extracted package. --root makes systemd
+# check_unit_verify.sh DEB: `systemd-analyze verify --root=` on the packaged units (the daemon's,
+# the web page's) and the card's device drop-in, in a temporary root holding the extracted package. --root makes systemd
 # resolve units and ExecStart=/ExecStopPost= binaries inside that root, so /usr/bin/suspd must
 # be the package's own. The root also gets what the package does not ship but the installed
 # system has: the host's system units (multi-user.target, sysinit.target, ...) and /bin/kill
@@ -14,6 +14,7 @@ mkdir -p "$root/lib/systemd/system" "$root/bin"
 cp -a /lib/systemd/system/. "$root/lib/systemd/system/"
 # Whatever the host has of suspd (a cmake --install) must not stand in for the package's.
 rm -rf "$root/lib/systemd/system/suspd.service" "$root/lib/systemd/system/suspd.service.d" \
+       "$root/lib/systemd/system/suspd-web.service" "$root/lib/systemd/system/suspd-web.service.d" \
        "$root/lib/systemd/system/dev-comedi0.device.d"
 cp /bin/kill "$root/bin/kill"
 dpkg-deb -x "$deb" "$root"
@@ -21,7 +22,7 @@ dpkg-deb -x "$deb" "$root"
 
 out=$(mktemp)
 rc=0
-systemd-analyze verify --root="$root" --man=no suspd.service dev-comedi0.device > "$out" 2>&1 || rc=$?
+systemd-analyze verify --root="$root" --man=no suspd.service suspd-web.service dev-comedi0.device > "$out" 2>&1 || rc=$?
 cat "$out"
 if [ "$rc" -ne 0 ] || [ -s "$out" ]; then
   rm -f "$out"
@@ -29,4 +30,4 @@ if [ "$rc" -ne 0 ] || [ -s "$out" ]; then
   exit 1
 fi
 rm -f "$out"
-echo "systemd-analyze verify: suspd.service and dev-comedi0.device (with its drop-in) are clean"
+echo "systemd-analyze verify: suspd.service, suspd-web.service and dev-comedi0.device (with its drop-in) are clean"

@@ -17,6 +17,8 @@ if(SUSPD_TSAN_TESTS AND NOT SUSPD_SANITIZE)
     ${PROJECT_SOURCE_DIR}/control/src/*.cpp ${PROJECT_SOURCE_DIR}/sim/src/*.cpp
     ${PROJECT_SOURCE_DIR}/drivers/src/*.cpp ${PROJECT_SOURCE_DIR}/config/src/*.cpp
     ${PROJECT_SOURCE_DIR}/daemon/*/src/*.cpp)
+  # Not the web room: `suspd web` is another process (with its own library, cpp-httplib).
+  list(FILTER _tsan_src EXCLUDE REGEX "/daemon/web/")
   add_library(suspd_tsan_all STATIC ${_tsan_src})
   target_include_directories(suspd_tsan_all PUBLIC
     ${PROJECT_SOURCE_DIR}/control/include ${PROJECT_SOURCE_DIR}/sim/include ${PROJECT_SOURCE_DIR}/drivers/include

@@ -19,7 +19,7 @@ suite=bookworm
 mirror=${SUSPD_VM_MIRROR:-http://deb.debian.org/debian}
 # systemd + udev: the system under test. The libraries: what suspd.deb's Depends resolve to
 # (dpkg -i in the guest fails loudly, naming the package, if this list falls behind).
-pkgs="systemd systemd-sysv udev kmod procps libcomedi0 libyaml-cpp0.7 libspdlog1.10 libfmt9 libmatio11 zlib1g libnlopt-cxx0"
+pkgs="systemd systemd-sysv udev kmod procps libcomedi0 libyaml-cpp0.7 libspdlog1.10 libfmt9 libmatio11 zlib1g libnlopt-cxx0 libcpp-httplib0.11"
 
 vm_need_pkgs debootstrap
 key=$(printf '%s %s %s\n' "$suite" "$mirror" "$pkgs" | cksum | cut -d' ' -f1)

@@ -47,6 +47,12 @@ struct SimSettings {
     sim::ServoParams servo{};    // `servo:` the road plate's drive (bandwidth_hz, damping)
 };
 
+// `web:` what `suspd web` (a separate, unprivileged process) serves and how it is guarded.
+struct WebSettings {
+    std::string listen;      // "HOST:PORT" (web_listen.hpp); empty: the page is off
+    std::string token_file;  // the bearer token's file (resolved like gains_file); needed off loopback
+};
+
 struct DaemonConfig {
     std::string file;           // the file loaded (SIGHUP reloads it)
     std::vector<std::string> files;  // it and what it `extends:`, the extending file first
@@ -64,6 +70,7 @@ struct DaemonConfig {
     SocketSettings socket{};
     RecordingSettings recording{};
     SimSettings sim{};
+    WebSettings web{};
     // `metrics.weighting`: what `suspd report` weights bench recordings with; Annex A's
     // Wk by default (it needs recordings at >= 500 Hz, control::min_sample_rate).
     control::Weighting metrics_weighting = control::Weighting::Iso2631Wk;

@@ -85,3 +85,8 @@ recording:
 metrics:                        # the comfort figures `suspd report` gives for a recording
   weighting: iso2631-wk         # ISO 2631-1 Annex A Wk (vertical, seated; needs >= 500 Hz recordings);
                                 # iso2631-wd (horizontal), or paper-eq46 (the paper's Eq. (46), as `suspd sim`)
+web:                            # `suspd web` (suspd-web.service): the live scope and gain panel in a browser
+  listen: 127.0.0.1:8080        # HOST:PORT; "" turns the page off. Off this machine (a LAN address, 0.0.0.0,
+                                # "[::]:8080") it needs token_file too
+  token_file: ""                # a file holding the page's secret (>= 16 characters, chmod 600); open
+                                # the page as http://HOST:PORT/?token=SECRET
