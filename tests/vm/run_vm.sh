@@ -34,9 +34,32 @@ done
 
 vm_need_pkgs qemu-system-x86
 
+# True when KVM really runs a guest here. An accessible /dev/kvm is not enough: under some
+# nested hypervisors the guest never gets past the BIOS (no kernel line in minutes, while TCG
+# boots in seconds). The probe boots the kernel without an initramfs under KVM; a working KVM
+# prints its banner within a second or two. The answer is kept for this boot of the host.
+kvm_boots() {
+    [ -c /dev/kvm ] && [ -r /dev/kvm ] && [ -w /dev/kvm ] || return 1
+    local boot stamp
+    boot=$(cat /proc/sys/kernel/random/boot_id 2>/dev/null || echo unknown)
+    stamp="$(dirname "$kernel")/.kvm-probe-$boot"
+    if [ ! -f "$stamp" ]; then
+        if timeout --kill-after=5 20 qemu-system-x86_64 -accel kvm -cpu max -m 256 -kernel "$kernel" \
+            -append "console=ttyS0 panic=-1" -nographic -no-reboot -nic none </dev/null 2>/dev/null |
+            tr -d '\r' | grep -a -q -m1 "Linux version"; then
+            echo kvm >"$stamp.tmp"
+        else
+            echo tcg >"$stamp.tmp"
+            vm_log "KVM is present but did not boot the kernel within 20 s: using TCG (SUSPD_VM_ACCEL=kvm forces it)"
+        fi
+        mv -f "$stamp.tmp" "$stamp" 2>/dev/null || true
+    fi
+    [ "$(cat "$stamp" 2>/dev/null)" = kvm ]
+}
+
 accel=${SUSPD_VM_ACCEL:-}
 if [ -z "$accel" ]; then
-    if [ -c /dev/kvm ] && [ -r /dev/kvm ] && [ -w /dev/kvm ]; then accel=kvm; else accel=tcg; fi
+    if kvm_boots; then accel=kvm; else accel=tcg; fi
 fi
 
 mkdir -p "$(dirname "$log")"
