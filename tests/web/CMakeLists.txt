@@ -5,7 +5,8 @@ suspd_test(test_web SOURCES test_web_listen.cpp test_request_guard.cpp test_comm
            test_event_fanout.cpp test_gain_table_json.cpp test_web_server.cpp
            LIBS suspd_web LABELS unit)
 target_include_directories(test_web PRIVATE ${PROJECT_SOURCE_DIR}/tests/socket)
-suspd_test(test_web_process SOURCES test_web_process.cpp LIBS suspd_web LABELS process)
-target_include_directories(test_web_process PRIVATE ${PROJECT_SOURCE_DIR}/tests/socket)
+# spawn() and read_text() are the process tests' own (tests/run/daemon_process.hpp).
+suspd_test(test_web_process SOURCES test_web_process.cpp LIBS suspd_web suspd_recording LABELS process)
+target_include_directories(test_web_process PRIVATE ${PROJECT_SOURCE_DIR}/tests/socket ${PROJECT_SOURCE_DIR}/tests/run)
 target_compile_definitions(test_web_process PRIVATE SUSPD_BIN="$<TARGET_FILE:suspd>")
 add_dependencies(test_web_process suspd)

@@ -13,31 +13,17 @@
 #include <sstream>
 #include <thread>
 
+#include "daemon_process.hpp"
 #include "fake_daemon.hpp"
 #include "socket_helpers.hpp"
 #include "web_test_util.hpp"
-
-extern char** environ;
 
 using namespace std::chrono_literals;
 using nlohmann::json;
 
 namespace {
 
-pid_t spawn(std::vector<std::string> args, const std::string& log) {
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    pid_t pid = -1;
-    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    REQUIRE(rc == 0);
-    return pid;
-}
+using suspd::test_process::spawn;
 
 int wait_exit(pid_t pid, std::chrono::milliseconds limit) {
     const auto deadline = std::chrono::steady_clock::now() + limit;
@@ -53,12 +39,6 @@ int wait_exit(pid_t pid, std::chrono::milliseconds limit) {
     return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 int free_port() {
     const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
@@ -102,12 +82,12 @@ TEST_CASE("web/process: web.listen empty means the page is off (exit 2)") {
     const std::string log = d / "web.log";
     const pid_t pid = spawn({SUSPD_BIN, "web", "--config", kSim, "--set", "web.listen="}, log);
     CHECK(wait_exit(pid, 10000ms) == 2);
-    CHECK_THAT(slurp(log), Catch::Contains("web.listen is not set in " + kSim +
+    CHECK_THAT(read_text(log), Catch::Contains("web.listen is not set in " + kSim +
                                            ": the web page is off; set web.listen: 127.0.0.1:8080"));
 
     const pid_t bad = spawn({SUSPD_BIN, "web", "--config", kSim, "--set", "web.listen=0.0.0.0:8080"}, log);
     CHECK(wait_exit(bad, 10000ms) == 2);
-    CHECK_THAT(slurp(log), Catch::Contains("set web.token_file too"));
+    CHECK_THAT(read_text(log), Catch::Contains("set web.token_file too"));
 
     std::ofstream(d / "token") << "0123456789abcdef0123\n";
     ::chmod((d / "token").c_str(), 0644);
@@ -115,7 +95,7 @@ TEST_CASE("web/process: web.listen empty means the page is off (exit 2)") {
                               "web.token_file=" + (d / "token")},
                              log);
     CHECK(wait_exit(open, 10000ms) == 2);
-    CHECK_THAT(slurp(log), Catch::Contains("chmod 600"));
+    CHECK_THAT(read_text(log), Catch::Contains("chmod 600"));
 }
 
 TEST_CASE("web/process: suspd web serves the page and the daemon, and stops on SIGTERM") {
@@ -132,7 +112,7 @@ TEST_CASE("web/process: suspd web serves the page and the daemon, and stops on S
     const auto page = wait_for_page(port);
     REQUIRE(page);
     CHECK(page->status == 200);
-    CHECK_THAT(slurp(log), Catch::Contains("serving http://127.0.0.1:" + std::to_string(port) + "/"));
+    CHECK_THAT(read_text(log), Catch::Contains("serving http://127.0.0.1:" + std::to_string(port) + "/"));
 
     auto st = cli.Get("/api/status");
     REQUIRE(st);
@@ -152,7 +132,7 @@ TEST_CASE("web/process: suspd web serves the page and the daemon, and stops on S
 
     ::kill(pid, SIGTERM);
     CHECK(wait_exit(pid, 10000ms) == 0);
-    CHECK_THAT(slurp(log), Catch::Contains("SIGTERM: stopping"));
+    CHECK_THAT(read_text(log), Catch::Contains("SIGTERM: stopping"));
 }
 
 TEST_CASE("web/process: suspd web in front of the real daemon on the simulated bench") {
