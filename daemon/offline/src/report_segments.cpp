@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "suspd/offline/report_detail.hpp"
+#include "suspd/realtime/tick_metrics.hpp"
 
 namespace suspd::daemon::report_detail {
 
@@ -36,19 +37,16 @@ void SegmentAccumulator::add(const TickRecord& r, double t) {
     seg_.missed_slots += r.missed;
 
     const MeasuredChannels& ch = s_.channels;
-    control::MetricsSample m;
-    m.acc = ch.accel ? r.acc : 0.0;
-    m.x1 = ch.chassis ? r.x_chassis : 0.0;
-    m.deflection = ch.chassis && ch.wheel ? r.x_chassis - r.x_wheel : 0.0;
-    double ft = 0.0;
-    if (ch.wheel && ch.road) {
-        const double free = s_.tyre.kt * (r.x_wheel - r.x_road);  // Eq. (4)
-        ft = std::fmin(free, s_.load);                              // Eq. (5), lift-off
-        m.liftoff = free >= s_.load;
+    // What a channel the recording did not measure would give is not a measurement: zero.
+    control::MetricsSample m = tick_metrics_sample(r, s_.tyre.kt, s_.load);
+    if (!ch.accel) m.acc = 0.0;
+    if (!ch.chassis) m.x1 = 0.0;
+    if (!(ch.chassis && ch.wheel)) m.deflection = 0.0;
+    if (!(ch.wheel && ch.road)) {
+        m.tire_force = 0.0;
+        m.liftoff = false;
     }
-    m.tire_force = ft;
-    m.static_load = s_.load;
-    m.saturated = r.saturated != 0;
+    const double ft = m.tire_force;
     metrics_.add(m);
     if (trace_) {
         trace_->add(t - seg_.t0, {ch.accel ? r.acc : kNaN, ch.chassis ? r.x_chassis : kNaN,

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "suspd/control/types.hpp"
+#include "suspd/realtime/tick_metrics.hpp"
 
 namespace suspd::daemon {
 namespace {
@@ -71,11 +72,16 @@ TelemetryEncoder::TelemetryEncoder(const TelemetryOptions& opt)
 }
 
 std::array<double, TelemetryEncoder::kSignals> TelemetryEncoder::signals(const TickRecord& r) const noexcept {
+    return signals(r, tick_metrics_sample(r, opt_.plant.kt, load_));
+}
+
+std::array<double, TelemetryEncoder::kSignals> TelemetryEncoder::signals(const TickRecord& r,
+                                                                       const control::MetricsSample& m) const noexcept {
     std::array<double, kSignals> v{};
-    v[Acc] = r.acc;
-    v[X1] = r.x_chassis;
-    v[Rsd] = (r.x_chassis - r.x_wheel) / opt_.plant.xR;                        // Eq. (A.1)
-    v[Rtf] = std::fmin(opt_.plant.kt * (r.x_wheel - r.x_road), load_) / load_;  // Eqs. (4), (5), (A.2)
+    v[Acc] = m.acc;
+    v[X1] = m.x1;
+    v[Rsd] = m.deflection / opt_.plant.xR;  // Eq. (A.1)
+    v[Rtf] = m.tire_force / load_;          // Eq. (A.2)
     v[Road] = r.x_road;
     v[RoadCmd] = r.road_cmd;
     v[Valve] = r.u_out;
@@ -97,7 +103,8 @@ void TelemetryEncoder::add(const TickRecord& r, std::uint64_t dropped, std::vect
     ++records_;
 
     // Decimation: fmin/fmax skip a NaN, so a bucket is null only when all of it is.
-    const auto v = signals(r);
+    const control::MetricsSample m = tick_metrics_sample(r, opt_.plant.kt, load_);
+    const auto v = signals(r, m);
     if (in_bucket_ == 0) {
         bucket_first_tick_ = r.tick;
         bmin_.fill(kNaN);
@@ -121,15 +128,6 @@ void TelemetryEncoder::add(const TickRecord& r, std::uint64_t dropped, std::vect
         metrics_.reset();
     }
     ++seg_.ticks;
-    control::MetricsSample m;
-    m.acc = r.acc;
-    m.x1 = r.x_chassis;
-    m.deflection = r.x_chassis - r.x_wheel;
-    const double free = opt_.plant.kt * (r.x_wheel - r.x_road);  // Eq. (4)
-    m.tire_force = std::fmin(free, load_);                      // Eq. (5), lift-off
-    m.liftoff = free >= load_;
-    m.static_load = load_;
-    m.saturated = r.saturated != 0;
     metrics_.add(m);
 
     // Counters and latency, over every record.

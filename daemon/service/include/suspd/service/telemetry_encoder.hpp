@@ -58,6 +58,8 @@ public:
     const std::string& warning() const noexcept { return warning_; }
     // The signals of one record (NaN where it has none).
     std::array<double, kSignals> signals(const TickRecord& r) const noexcept;
+    // The same, from the record's metrics sample (tick_metrics.hpp) already made.
+    std::array<double, kSignals> signals(const TickRecord& r, const control::MetricsSample& m) const noexcept;
 
 private:
     std::string frame_line(const TickRecord& r, std::uint64_t dropped);
