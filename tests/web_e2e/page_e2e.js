@@ -92,7 +92,8 @@ function fail(why) {
     // Disarm: the state goes back to IDLE.
     await page.click("#btn-disarm");
     await page.waitForFunction(() => document.getElementById("state").textContent === "IDLE", null, { timeout: 10000 })
-      .catch(async () => fail("#state did not become IDLE after disarm (it says " + (await text("#state")) + ")"));
+      .catch(async () => fail("#state did not become IDLE after disarm (it says " + (await text("#state")) + ", fault: " +
+                        (await text("#fault")) + ")"));
 
     if (problems.length) fail(problems.join("\n"));
     process.stdout.write(JSON.stringify({ gain_tick: gainTick, lambda_before: lambdaBefore, lambda: lambdaNew,

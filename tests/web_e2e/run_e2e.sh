@@ -41,9 +41,16 @@ wait_for() {  # wait_for SECONDS DESCRIPTION COMMAND...
 }
 
 # The road plays the scenario by itself (no experiment needed), so the traces show a bump.
+# The supervisor's stall and overrun limits are relaxed: this test is about the page, and
+# beside a parallel test run the unprioritised loop stalls and the simulated bench catches
+# up in bursts: an acceleration FAULT (beyond 40 m/s^2) latched before the disarm could be
+# seen, 2 runs in 3 under `ctest -j2 -LE "vm|fuzz|package|unit"`. The supervisor has tests
+# of its own.
 sock=$T/suspd.sock
 "$SUSPD" run --backend sim --config config/sim.yaml --set socket.path="$sock" --set recording.dir="$T" \
-  --set channels.zero_samples=100 --set sim.road=scenario --record "$T/e2e.rec" > "$T/daemon.log" 2>&1 &
+  --set channels.zero_samples=100 --set sim.road=scenario --record "$T/e2e.rec" \
+  --set supervisor.max_gap_s=1.0 --set supervisor.max_consecutive_overruns=1000 --set supervisor.acc_limit=1000 \
+  > "$T/daemon.log" 2>&1 &
 daemon_pid=$!
 wait_for 30 "the daemon's READY" grep -q READY "$T/daemon.log"
 
